@@ -1,0 +1,19 @@
+"""persson: Persson's mean-field contact mechanics for a finger on a touchscreen.
+
+Public names are re-exported here; see the README for a runnable example.
+"""
+from importlib.metadata import PackageNotFoundError, version as _version
+
+try:
+    __version__ = _version("fingercontact")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0.0.0+unknown"
+
+from .electro import (
+    VACUUM_PERMITTIVITY,
+    DielectricLayer,
+    Electroadhesion,
+    InstantaneousElectroadhesion,
+    crossover_frequency,
+    electrical_thickness,
+)
