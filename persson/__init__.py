@@ -17,3 +17,10 @@ from .electro import (
     crossover_frequency,
     electrical_thickness,
 )
+from .spectrum import (
+    SelfAffinePSD,
+    TabulatedPSD,
+    from_surface_topography,
+    psd_from_heights,
+    to_surface_topography,
+)

@@ -33,9 +33,9 @@ def test_dc_is_twice_ac_and_scales_with_voltage_squared():
 
 def test_stack_is_sum_of_d_over_eps():
     layers = (DielectricLayer(0.8e-6, 4.0), DielectricLayer(1e-6, 2.0))
-    assert electrical_thickness(layers) == pytest.approx(0.2e-6 + 0.5e-6, rel=1e-14)
+    assert electrical_thickness(layers) == pytest.approx(0.2e-6 + 0.5e-6, rel=1e-14, abs=0)
     law = Electroadhesion(10.0, dielectric_layers=layers)
-    assert law.electrical_thickness == pytest.approx(0.7e-6, rel=1e-14)
+    assert law.electrical_thickness == pytest.approx(0.7e-6, rel=1e-14, abs=0)
 
 
 def test_frequency_limits_and_crossover():
@@ -44,10 +44,10 @@ def test_frequency_limits_and_crossover():
     assert crossover_frequency(skin) == pytest.approx(1e-6 / (2 * np.pi * EPS0 * 100), rel=1e-14)
     low = electrical_thickness((insulator, skin), frequency=1e-6)
     high = electrical_thickness((insulator, skin), frequency=1e12)
-    assert low == pytest.approx(0.2e-6, rel=1e-6)
-    assert high == pytest.approx(0.2e-6 + 0.2e-6, rel=1e-6)
-    assert electrical_thickness((insulator, skin), frequency=None) == pytest.approx(0.2e-6)
-    assert electrical_thickness((insulator, skin), frequency=np.inf) == pytest.approx(0.4e-6)
+    assert low == pytest.approx(0.2e-6, rel=1e-6, abs=0)
+    assert high == pytest.approx(0.2e-6 + 0.2e-6, rel=1e-6, abs=0)
+    assert electrical_thickness((insulator, skin), frequency=None) == pytest.approx(0.2e-6, rel=1e-12, abs=0)
+    assert electrical_thickness((insulator, skin), frequency=np.inf) == pytest.approx(0.4e-6, rel=1e-12, abs=0)
     # Stress at the crossover lies between the two limits.
     u = 1e-6
     s = [Electroadhesion(100, dielectric_layers=(insulator, skin), frequency=f).stress(u)
