@@ -24,3 +24,5 @@ from .spectrum import (
     psd_from_heights,
     to_surface_topography,
 )
+from .solids import HalfSpace, Layer, LayeredSolid
+from . import presets
