@@ -1,0 +1,106 @@
+"""Command line: ``python -m compare [list | make [IDS ...] [options]]``.
+
+``list``
+    Print the registered figure ids with their titles.
+``make [IDS ...]``
+    Build the given figures (all when none) into ``--output`` (default ``./figures``): PNG and PDF
+    per figure, CSV data under ``data/``, the cache under ``.cache/``.  Options: ``--tiny`` /
+    ``--quick`` (default) / ``--full`` resolution, ``--jobs N``, ``--force``, ``--executor
+    {process,thread,serial,dask}``.  Prints a summary table; exits 1 when a figure failed (the
+    others are still written) and 2 on a usage error such as an unknown id.
+
+Without a sub-command (``python -m compare``, or ``python -m compare S1 --full``) it runs ``make``.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from .config import EXECUTORS, RunConfig
+from .registry import FIGURES, figure_ids, load_figure
+from .runner import make_figures
+
+_SUBCOMMANDS = ("list", "make")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m compare",
+                                     description="Build the figures comparing Persson theory and the BEM.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="show the registered figure ids with titles")
+    make = sub.add_parser("make", help="build figures (all when no id is given)")
+    make.add_argument("ids", nargs="*", metavar="ID", help="figure ids (see `list`)")
+    modes = make.add_mutually_exclusive_group()
+    modes.add_argument("--quick", dest="mode", action="store_const", const="quick",
+                       help="reduced grids, all figures in minutes (default)")
+    modes.add_argument("--full", dest="mode", action="store_const", const="full",
+                       help="the SI's resolutions")
+    modes.add_argument("--tiny", dest="mode", action="store_const", const="tiny",
+                       help="smoke-test resolution (seconds per figure)")
+    make.set_defaults(mode="quick")
+    make.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel processes (default 1)")
+    make.add_argument("--force", action="store_true", help="recompute even if cached")
+    make.add_argument("--executor", choices=EXECUTORS, default="process",
+                      help="executor figures use for their internal parallel work (default process)")
+    make.add_argument("--output", type=Path, default=Path("figures"), metavar="DIR",
+                      help="output directory (default ./figures)")
+    return parser
+
+
+def parse_command(argv: Sequence[str]) -> argparse.Namespace:
+    """Parse the arguments (without the program name); no sub-command means ``make``.
+
+    Raises SystemExit (status 2, message on stderr) on a usage error, as argparse does.
+    """
+    args = list(argv)
+    if not args or args[0] not in (*_SUBCOMMANDS, "-h", "--help"):
+        args.insert(0, "make")
+    return _parser().parse_args(args)
+
+
+def main(argv: Sequence[str] | None = None, registry: Mapping[str, Any] | None = None) -> int:
+    """Run the command line and return the exit status (0 ok, 1 a figure failed, 2 usage error).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments without the program name (default ``sys.argv[1:]``).
+    registry : mapping, optional
+        Figure registry to use instead of :data:`compare.registry.FIGURES` (for tests).
+    """
+    try:
+        args = parse_command(sys.argv[1:] if argv is None else argv)
+    except SystemExit as exit_:  # argparse has printed the reason (or the help)
+        return int(exit_.code or 0)
+    mapping = FIGURES if registry is None else registry
+    if args.command == "list":
+        return _list(mapping)
+    try:
+        config = RunConfig(mode=args.mode, jobs=args.jobs, executor=args.executor,
+                           output_dir=args.output, force=args.force)
+        report = make_figures(args.ids, config, registry=mapping)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(report.table())
+    for outcome in report.failed:
+        print(f"\n{outcome.figure_id} failed:\n{outcome.error}", file=sys.stderr)
+    if not report.ok:
+        failed = ", ".join(o.figure_id for o in report.failed)
+        print(f"error: {len(report.failed)} figure(s) failed: {failed}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _list(mapping: Mapping[str, Any]) -> int:
+    status = 0
+    for figure_id in figure_ids(mapping):
+        try:
+            title = load_figure(figure_id, mapping).TITLE
+        except Exception as exc:  # list everything, flag the modules that do not load
+            title = f"<cannot load: {type(exc).__name__}: {exc}>"
+            status = 1
+        print(f"{figure_id:<8} {title}")
+    return status

@@ -1,0 +1,125 @@
+"""The run configuration handed to every figure module, and the executor it names.
+
+A figure module receives one :class:`RunConfig` in ``compute(config)`` and ``plot(data, config)``.
+It reads ``config.mode`` to choose its resolution (:meth:`RunConfig.select`) and, for work that
+can run in parallel (ensembles of BEM runs, parameter sweeps), opens the executor named by
+``config.executor`` with :func:`open_executor`.
+"""
+from __future__ import annotations
+
+import multiprocessing
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator, TypeVar
+
+MODES = ("tiny", "quick", "full")
+"""Resolution modes: "tiny" (test suite, seconds per figure), "quick" (reduced grids, every figure
+in under 10 minutes on 2 cores), "full" (the SI's resolutions)."""
+
+EXECUTORS = ("process", "thread", "serial", "dask")
+"""Kinds of executor a figure may use for its internal parallel work."""
+
+_T = TypeVar("_T")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """How to build the figures.
+
+    Parameters
+    ----------
+    mode : {"tiny", "quick", "full"}
+        Resolution of the computations (see :data:`MODES`).
+    jobs : int
+        Number of worker processes or threads (>= 1).
+    executor : {"process", "thread", "serial", "dask"}
+        Executor a figure uses for its internal parallel work (see :func:`open_executor`).
+    output_dir : pathlib.Path
+        Directory receiving ``<id>.png``, ``<id>.pdf``, ``data/<id>_<key>.csv`` and the cache
+        ``.cache/``.  A string is converted to a Path.
+    force : bool
+        Recompute every figure even when its data are cached.
+    """
+
+    mode: str = "quick"
+    jobs: int = 1
+    executor: str = "process"
+    output_dir: Path = Path("figures")
+    force: bool = False
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if isinstance(self.jobs, bool) or not isinstance(self.jobs, int) or self.jobs < 1:
+            raise ValueError(f"jobs must be an integer >= 1, got {self.jobs!r}")
+        if self.executor not in EXECUTORS:
+            raise ValueError(f"executor must be one of {EXECUTORS}, got {self.executor!r}")
+        if not isinstance(self.force, bool):
+            raise ValueError(f"force must be True or False, got {self.force!r}")
+        if not isinstance(self.output_dir, (str, Path)):
+            raise ValueError(f"output_dir must be a path, got {self.output_dir!r}")
+        object.__setattr__(self, "output_dir", Path(self.output_dir))
+
+    @property
+    def data_dir(self) -> Path:
+        """Directory of the CSV data files, ``output_dir / "data"``."""
+        return self.output_dir / "data"
+
+    @property
+    def cache_dir(self) -> Path:
+        """Directory of the computed-data cache, ``output_dir / ".cache"``."""
+        return self.output_dir / ".cache"
+
+    def select(self, *, tiny: _T, quick: _T, full: _T) -> _T:
+        """Return the value given for the current mode, e.g. a grid size.
+
+        Example: ``n = config.select(tiny=32, quick=256, full=2048)``.
+        """
+        return {"tiny": tiny, "quick": quick, "full": full}[self.mode]
+
+
+class SerialExecutor(Executor):
+    """An executor that runs each task at once in the calling thread (no parallelism)."""
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # the exception belongs to the task: hand it to the future
+            future.set_exception(exc)
+        return future
+
+
+@contextmanager
+def open_executor(config: RunConfig) -> Iterator[Executor]:
+    """Open the ``concurrent.futures.Executor`` that ``config.executor`` names, with ``config.jobs`` workers.
+
+    * ``"serial"``, or ``jobs == 1`` for ``"process"``/``"thread"``: a :class:`SerialExecutor`.
+    * ``"process"``: a ``ProcessPoolExecutor`` (spawned processes; tasks and results must pickle).
+    * ``"thread"``: a ``ThreadPoolExecutor`` (for numpy/scipy work that releases the GIL).
+    * ``"dask"``: a local ``dask.distributed`` cluster of ``jobs`` single-threaded worker
+      processes, through ``Client.get_executor()``; needs the optional dependency
+      ``pip install "fingercontact[dask]"`` (ImportError otherwise).
+
+    The executor is shut down when the ``with`` block ends.
+    """
+    if config.executor == "serial" or (config.executor in ("process", "thread") and config.jobs == 1):
+        yield SerialExecutor()
+    elif config.executor == "thread":
+        with ThreadPoolExecutor(max_workers=config.jobs) as executor:
+            yield executor
+    elif config.executor == "process":
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=config.jobs, mp_context=context) as executor:
+            yield executor
+    else:
+        try:
+            from distributed import Client
+        except ImportError as exc:
+            raise ImportError(
+                'executor="dask" needs dask.distributed: pip install "fingercontact[dask]"'
+            ) from exc
+        with Client(n_workers=config.jobs, threads_per_worker=1, processes=True) as client:
+            yield client.get_executor()

@@ -1,0 +1,80 @@
+"""The registered figures: an explicit, ordered mapping figure id -> module path, imported lazily.
+
+Figure contract (a module in ``compare/figures/``):
+
+``FIGURE_ID`` : str
+    The id, equal to its key in :data:`FIGURES` (e.g. ``"S3a"``, ``"Eeff"``).
+``TITLE`` : str
+    A one-line title (shown by ``python -m compare list``).
+``CAPTION`` : str
+    The caption, stating the parameters.
+``compute(config) -> dict[str, pandas.DataFrame]``
+    The data; table ``key`` is written as ``data/<FIGURE_ID>_<key>.csv``.  ``config`` is a
+    :class:`compare.config.RunConfig`.  Physics numbers come from ``persson.presets``.
+``plot(data, config) -> matplotlib.figure.Figure``
+    The figure drawn from those tables only; written as ``<FIGURE_ID>.png`` and ``.pdf``.
+``PARAMETERS`` : dict, optional
+    Values folded into the cache key (:func:`compare.cache.parameter_hash`), e.g. the presets used.
+
+A registry passed to the runner (``make_figures(..., registry=...)``) is any mapping of the same
+shape; besides module paths its values may be objects with the attributes above (used by the tests
+for a figure that fails), which are built in the calling process.
+"""
+from __future__ import annotations
+
+import importlib
+from types import MappingProxyType
+from typing import Any, Mapping
+
+FIGURES: Mapping[str, str] = MappingProxyType({
+    "S1": "compare.figures.schematic_length_scales",
+    "S2": "compare.figures.schematic_layered_slab",
+    "S4": "compare.figures.schematic_charges",
+    "Eeff": "compare.figures.effective_modulus",
+    # Modules being written; register each here, in SI order, once its file exists
+    # (tests/test_compare_figures.py builds every registered figure in tiny mode):
+    #   "S3a":     Westergaard sinusoid, RMD vs analytic
+    #   "S3b":     rigid sphere on a coated half-space, RMD vs semi-analytic
+    #   "S5":      A_on/A_off against the drive frequency
+    #   "S6".."S10": mean-field separation, stress and S-function distributions
+    #   "S11":     BEM fields and PDFs at 400 V
+    #   "voltage": "compare.figures.voltage_dependence" (A/A0, u, p_eff against V0)
+})
+"""Registered figures in build order: figure id -> module path."""
+
+_REQUIRED = {"FIGURE_ID": str, "TITLE": str, "CAPTION": str}
+_CALLABLES = ("compute", "plot")
+
+
+def figure_ids(registry: Mapping[str, Any] | None = None) -> tuple[str, ...]:
+    """Ids of the registered figures, in order (of ``registry``, default :data:`FIGURES`)."""
+    return tuple(FIGURES if registry is None else registry)
+
+
+def load_figure(figure_id: str, registry: Mapping[str, Any] | None = None) -> Any:
+    """Import the module registered as ``figure_id`` and check it follows the figure contract.
+
+    Raises
+    ------
+    ValueError
+        ``figure_id`` is not registered.
+    TypeError
+        The module (or object) lacks a contract attribute, or its ``FIGURE_ID`` differs.
+    """
+    mapping = FIGURES if registry is None else registry
+    if figure_id not in mapping:
+        raise ValueError(f"unknown figure id {figure_id!r}; known ids: {', '.join(mapping)}")
+    entry = mapping[figure_id]
+    figure = importlib.import_module(entry) if isinstance(entry, str) else entry
+    for name, kind in _REQUIRED.items():
+        if not isinstance(getattr(figure, name, None), kind):
+            raise TypeError(f"figure {figure_id!r} ({entry!r}) needs a {kind.__name__} {name}")
+    for name in _CALLABLES:
+        if not callable(getattr(figure, name, None)):
+            raise TypeError(f"figure {figure_id!r} ({entry!r}) needs a function {name}")
+    if not isinstance(getattr(figure, "PARAMETERS", {}), Mapping):
+        raise TypeError(f"figure {figure_id!r}: PARAMETERS must be a dict")
+    if figure.FIGURE_ID != figure_id:
+        raise TypeError(f"module {entry!r} declares FIGURE_ID {figure.FIGURE_ID!r}, "
+                        f"registered as {figure_id!r}")
+    return figure
