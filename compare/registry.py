@@ -31,6 +31,7 @@ FIGURES: Mapping[str, str] = MappingProxyType({
     "S2": "compare.figures.schematic_layered_slab",
     "S4": "compare.figures.schematic_charges",
     "Eeff": "compare.figures.effective_modulus",
+    "voltage": "compare.figures.voltage_dependence",
     # Modules being written; register each here, in SI order, once its file exists
     # (tests/test_compare_figures.py builds every registered figure in tiny mode):
     #   "S3a":     Westergaard sinusoid, RMD vs analytic

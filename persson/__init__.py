@@ -26,3 +26,6 @@ from .spectrum import (
 )
 from .solids import HalfSpace, Layer, LayeredSolid
 from . import presets
+from .contact import CORRECTIONS, DEFAULT_CORRECTION, DEFAULT_GAMMA, contact_areas, pressure_distribution, stress_variance
+from .separation import SeparationAsymptote, SeparationDistribution
+from .meanfield import MeanField, MeanFieldSolution, SelfConsistencyError

@@ -1,0 +1,326 @@
+"""Persson's contact mechanics: stress variance G(q), contact area and contact-pressure distribution.
+
+Reference sheet sections 1.1-1.4 (``shared/reference/theory.md``):
+
+* B.N.J. Persson, J. Chem. Phys. 115, 3840 (2001), appendix B; Surf. Sci. Rep. 61, 201 (2006),
+  sections 3.4-3.5: the diffusion equation ``dP/dG = d^2P/dsigma^2`` for the distribution of contact
+  stress ``P(sigma, zeta)`` with ``P(sigma, 1) = delta(sigma - p0)`` and ``P(0, zeta) = 0``, whose
+  solution gives ``A/A0 = erf(p0 / (2 sqrt(G)))``.
+* Layered or graded solids (Persson, J. Phys.: Condens. Matter 24, 095008 (2012)): ``E_r`` inside
+  the q-integral is replaced by ``E_eff(q) = 2 / (q M_zz(q))``.
+* Small-contact corrections (reference 1.3), selected by name, see :data:`CORRECTIONS`.
+* Surface plasticity with an indentation hardness (Persson, PRL 87, 116101 (2001); reference 1.4):
+  a second absorbing boundary at ``sigma = hardness``; the flux through it is the plastic area.
+
+All stresses in Pa, wavevectors in 1/m, ``G`` in Pa^2.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.special import erf, erfc
+
+from ._validation import require_finite, require_positive
+
+CORRECTIONS = ("none", "yang-persson", "wang-muser", "xu")
+"""Names of the small-contact corrections of the area (reference sheet 1.3):
+
+* ``"none"``: Persson 2001 exactly, ``G~ = G``.
+* ``"yang-persson"``: C. Yang, B.N.J. Persson, J. Phys.: Condens. Matter 20, 215214 (2008):
+  ``dG~ = S(A) dG`` with ``S(a) = gamma + (1 - gamma) a^2``.
+* ``"wang-muser"``: A. Wang, M.H. Muser, Tribol. Lett. 65, 103 (2017):
+  ``dG~ = S(A) dG`` with ``S(a) = 5/9 - (2/9) a^2 + (2/3) a^4`` (their gamma = 5/9 is part of
+  the fitted polynomial and is *not* the separation-formula ``gamma``).
+* ``"xu"``: Xu et al. 2024 (as implemented in xylcsi/PerssonModelFudgeFactor,
+  ``Persson_LE_Area_Xu24.m``): the global equation ``A = erf(p0 / (2 sqrt(G (gamma + (1-gamma) A))))``,
+  applied at every magnification.
+"""
+
+DEFAULT_CORRECTION = "yang-persson"
+"""Default small-contact correction: Yang-Persson 2008 is Persson's own choice in the papers of the
+PNAS 2018 period, and its ``gamma`` is the same factor as in the separation formula (sheet 1.3)."""
+
+DEFAULT_GAMMA = 0.45
+"""Default ``gamma`` of the Yang-Persson correction and of the separation formula (sheet 1.3, 2.1)."""
+
+WANG_MUSER_GAMMA = 5.0 / 9.0
+"""Constant term of the Wang-Muser 2017 polynomial ``S(a)`` (dimensionless)."""
+
+_CORRECTION_TABLE_STEP = 0.02  # spacing of the correction table in ln G~
+_SMALLEST_TABLE_RATIO = 1e-6  # G / p^2 below which A = 1 to machine precision (erf(500) = 1)
+_GAUSS_LEGENDRE = np.polynomial.legendre.leggauss(4)
+_PLASTIC_TERMS = 8  # images (each side) or sine-series terms; both converge to < e^-50 at the switch
+
+
+class ContactAreas(NamedTuple):
+    """Elastic and plastic parts of the relative contact area ``A/A0`` (dimensionless)."""
+
+    elastic: np.ndarray | float
+    plastic: np.ndarray | float
+
+
+def check_correction(correction: str, gamma: float) -> None:
+    """Raise ValueError unless ``correction`` is a known name and ``0 < gamma <= 1``."""
+    if correction not in CORRECTIONS:
+        raise ValueError(f"correction must be one of {CORRECTIONS}, got {correction!r}")
+    require_finite("gamma", gamma)
+    if not 0.0 < gamma <= 1.0:
+        raise ValueError(f"gamma must be in (0, 1] (dimensionless), got {gamma!r}")
+
+
+def real_effective_modulus(solid, q) -> np.ndarray:
+    """``E_eff(q) = 2 / (q M_zz(q))`` of ``solid`` in Pa, checked real, finite and positive.
+
+    Parameters
+    ----------
+    solid : object with ``effective_modulus(q)``
+        Any solid of :mod:`persson.solids`.
+    q : array_like
+        Wavevectors in 1/m.
+
+    Raises
+    ------
+    ValueError
+        The modulus is complex with a non-zero imaginary part (the mean field is elastic; pass
+        the relaxed or the glassy elastic solid instead), or not finite and positive.
+    """
+    modulus = np.asarray(solid.effective_modulus(np.asarray(q, dtype=float)))
+    if np.iscomplexobj(modulus):
+        if np.any(np.abs(modulus.imag) > 1e-12 * np.abs(modulus.real)):
+            raise ValueError("solid: effective_modulus(q) must be real (elastic) for the mean field, "
+                             "got a complex (viscoelastic) modulus")
+        modulus = modulus.real
+    modulus = np.asarray(modulus, dtype=float)
+    if not np.all(np.isfinite(modulus)) or not np.all(modulus > 0):
+        raise ValueError("solid: effective_modulus(q) must be finite and > 0 Pa on the q range")
+    return modulus
+
+
+def stress_variance(psd, solid, q) -> np.ndarray:
+    """Cumulative stress variance ``G(q) = (pi/4) int_{q0}^{q} dq' q'^3 C(q') E_eff(q')^2`` in Pa^2.
+
+    Reference sheet 1.1-1.2 (Persson 2001 app. B; layered form Persson 2012).  ``q0 = q[0]``.
+    Per interval the PSD factor is integrated exactly (``psd.cumulative_moment(2, q)``) and
+    multiplied by the mean of ``E_eff^2`` weighted with ``q^3 C``, evaluated by 4-point
+    Gauss-Legendre in ``ln q``: exact for a half-space, and for a layered solid accurate to
+    about ``(Delta ln q)^8`` where ``C`` is smooth (second order only across a kink of ``C``).
+
+    Parameters
+    ----------
+    psd : object with ``__call__(q)`` and ``cumulative_moment(order, q)``
+        Roughness spectrum (:mod:`persson.spectrum`), ``C`` in m^4.
+    solid : object with ``effective_modulus(q)``
+        Elastic solid (:mod:`persson.solids`).
+    q : array_like
+        Increasing wavevectors in 1/m; ``G(q[0]) = 0``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``G`` at every ``q`` (Pa^2), non-decreasing.
+    """
+    q = np.asarray(q, dtype=float)
+    moment = np.asarray(psd.cumulative_moment(2, q), dtype=float)  # 2 pi int q^3 C dq from q_min
+    slope_moment = np.maximum(np.diff(moment), 0.0) / (2.0 * np.pi)  # int_{q_k}^{q_k+1} q^3 C dq
+    nodes, weights = _GAUSS_LEGENDRE
+    log_q = np.log(q)
+    half = 0.5 * np.diff(log_q)
+    q_nodes = np.exp((0.5 * (log_q[:-1] + log_q[1:]))[:, None] + half[:, None] * nodes)
+    spectral_weight = weights * q_nodes**4 * np.asarray(psd(q_nodes), dtype=float)
+    modulus_sq = real_effective_modulus(solid, q_nodes) ** 2
+    total = np.sum(spectral_weight, axis=1)
+    mean_modulus_sq = np.sum(spectral_weight * modulus_sq, axis=1) / np.where(total > 0, total, 1.0)
+    increments = 0.25 * np.pi * slope_moment * mean_modulus_sq
+    return np.concatenate(([0.0], np.cumsum(increments)))
+
+
+def correction_factor(correction: str, area, gamma: float = DEFAULT_GAMMA):
+    """The factor ``S(a)`` of ``dG~ = S(A) dG`` for the differential corrections (sheet 1.3).
+
+    Parameters
+    ----------
+    correction : {"yang-persson", "wang-muser"}
+        The correction; see :data:`CORRECTIONS`.
+    area : array_like
+        Relative contact area ``a = A/A0`` (dimensionless, 0..1).
+    gamma : float
+        Yang-Persson ``gamma`` (ignored by Wang-Muser, whose constant is 5/9).
+    """
+    a = np.asarray(area, dtype=float)
+    if correction == "yang-persson":
+        return gamma + (1.0 - gamma) * a**2
+    if correction == "wang-muser":
+        return WANG_MUSER_GAMMA - (2.0 / 9.0) * a**2 + (11.0 / 9.0 - WANG_MUSER_GAMMA) * a**4
+    raise ValueError(f"correction must be 'yang-persson' or 'wang-muser' for S(a), got {correction!r}")
+
+
+def contact_areas(variance, pressure: float, hardness: float | None = None) -> ContactAreas:
+    """Elastic and plastic relative contact areas for the diffusion "time" ``G`` (sheet 1.1, 1.4).
+
+    Without hardness: ``A_el = erf(p0 / (2 sqrt(G)))``, ``A_pl = 0`` (Persson 2001).  With a
+    hardness ``sigma_Y`` the stress diffuses on ``[0, sigma_Y]`` with absorbing ends; ``A_el`` is
+    the mass left inside and ``A_pl`` the mass absorbed at ``sigma_Y`` (Persson PRL 2001).  For
+    ``sqrt(G) < sigma_Y`` the method of images is used, otherwise the sine series of sheet 1.4;
+    both are truncated where their terms are below ``exp(-50)``.
+
+    Parameters
+    ----------
+    variance : array_like
+        ``G`` (or the corrected ``G~``) in Pa^2, >= 0.
+    pressure : float
+        Nominal (or effective) pressure ``p0`` in Pa, > 0 (and < ``hardness``).
+    hardness : float or None
+        Indentation hardness ``sigma_Y`` in Pa; ``None`` for purely elastic contact.
+    """
+    g = np.asarray(variance, dtype=float)
+    width = 2.0 * np.sqrt(g)
+    with np.errstate(divide="ignore"):
+        ratio = np.where(width > 0, pressure / np.where(width > 0, width, 1.0), np.inf)
+    if hardness is None:
+        return ContactAreas(erf(ratio), np.zeros_like(g) if g.ndim else 0.0)
+    _check_pressure_below_hardness(pressure, hardness)
+    images = np.sqrt(g) < hardness
+    elastic = np.where(images, *_plastic_image_areas(g, pressure, hardness, 0))
+    plastic = np.where(images, *_plastic_image_areas(g, pressure, hardness, 1))
+    return ContactAreas(elastic[()], plastic[()])
+
+
+def _plastic_image_areas(g, pressure, hardness, which):
+    """(image-sum value, sine-series value) of ``A_el`` (which=0) or ``A_pl`` (which=1)."""
+    g = np.asarray(g, dtype=float)[..., None]
+    width = 2.0 * np.sqrt(g)
+    safe_width = np.where(width > 0, width, 1.0)
+    m = np.arange(-_PLASTIC_TERMS, _PLASTIC_TERMS + 1)
+    n = np.arange(1, _PLASTIC_TERMS + 1)
+    decay = np.exp(-(n * np.pi / hardness) ** 2 * g)
+    sine = np.sin(n * np.pi * pressure / hardness)
+    if which == 0:
+        # int_0^L of the image sum: sources +p + 2mL (positive), -p + 2mL (negative)
+        plus, minus = pressure + 2 * m * hardness, -pressure + 2 * m * hardness
+        image = 0.5 * np.sum(erf((hardness - plus) / safe_width) - erf(-plus / safe_width)
+                             - erf((hardness - minus) / safe_width) + erf(-minus / safe_width), axis=-1)
+        image = np.where(width[..., 0] > 0, image, 1.0)
+        odd = (n % 2 == 1)
+        series = (4.0 / np.pi) * np.sum(np.where(odd, sine * decay / n, 0.0), axis=-1)
+    else:
+        # cumulative flux through sigma = L of each image: 0.5 sgn(x) erfc(|x| / 2 sqrt G)
+        x_plus = hardness - (pressure + 2 * m * hardness)
+        x_minus = hardness - (-pressure + 2 * m * hardness)
+        image = 0.5 * np.sum(np.sign(x_plus) * erfc(np.abs(x_plus) / safe_width)
+                             - np.sign(x_minus) * erfc(np.abs(x_minus) / safe_width), axis=-1)
+        image = np.where(width[..., 0] > 0, image, 0.0)
+        alternating = (-1.0) ** (n + 1)
+        series = pressure / hardness - (2.0 / np.pi) * np.sum(alternating * sine * decay / n, axis=-1)
+    return image, series
+
+
+def _check_pressure_below_hardness(pressure, hardness):
+    require_positive("hardness", hardness, "Pa")
+    if not pressure < hardness:
+        raise ValueError(f"pressure must be < hardness ({hardness!r} Pa) for elastoplastic contact, "
+                         f"got {pressure!r} Pa")
+
+
+def pressure_distribution(stress, variance: float, pressure: float, hardness: float | None = None):
+    """Continuous part of the contact-stress distribution ``P(sigma, zeta)`` per nominal area, 1/Pa.
+
+    Elastic (sheet 1.1): ``P = [exp(-(s-p0)^2/4G) - exp(-(s+p0)^2/4G)] / (2 sqrt(pi G))`` for
+    ``s > 0``; it integrates to ``A/A0``.  With a hardness (sheet 1.4) the same diffusion on
+    ``[0, hardness]`` (images for ``sqrt(G) < hardness``, sine series otherwise); the plastic area
+    is a delta at ``sigma = hardness`` of weight ``A_pl/A0`` (not included here).
+
+    Parameters
+    ----------
+    stress : array_like
+        Contact stress ``sigma`` in Pa (compressive > 0); zero is returned outside ``(0, hardness)``.
+    variance : float
+        ``G`` (or corrected ``G~``) at the magnification of interest, Pa^2, > 0.
+    pressure : float
+        Nominal (or effective) pressure in Pa, > 0.
+    hardness : float or None
+        Indentation hardness in Pa, or ``None``.
+    """
+    require_positive("variance", variance, "Pa^2")
+    s = np.asarray(stress, dtype=float)
+    upper = np.inf if hardness is None else hardness
+    if hardness is not None:
+        _check_pressure_below_hardness(pressure, hardness)
+    inside = (s > 0) & (s < upper)
+    if hardness is None or np.sqrt(variance) < hardness:
+        shifts = np.zeros(1) if hardness is None else 2.0 * hardness * np.arange(-_PLASTIC_TERMS,
+                                                                                _PLASTIC_TERMS + 1)
+        x = s[..., None] - shifts
+        norm = 1.0 / (2.0 * np.sqrt(np.pi * variance))
+        density = norm * np.sum(np.exp(-(x - pressure) ** 2 / (4 * variance))
+                                - np.exp(-(x + pressure) ** 2 / (4 * variance)), axis=-1)
+    else:
+        k = np.arange(1, _PLASTIC_TERMS + 1) * np.pi / hardness
+        density = (2.0 / hardness) * np.sum(np.sin(k * s[..., None]) * np.sin(k * pressure)
+                                            * np.exp(-k**2 * variance), axis=-1)
+    return np.where(inside, density, 0.0)[()]
+
+
+def corrected_variance(variance, pressure: float, correction: str = DEFAULT_CORRECTION,
+                       gamma: float = DEFAULT_GAMMA, hardness: float | None = None) -> np.ndarray:
+    """The corrected diffusion "time" ``G~(G)`` of a small-contact correction (sheet 1.3), Pa^2.
+
+    The area is ``A = A_el(G~) + A_pl(G~)`` (:func:`contact_areas`) and the pressure distribution
+    uses ``G~``.  Both differential corrections define an autonomous ODE ``dG~/dG = S(A(G~))``,
+    solved through its inverse ``G(G~) = int_0^G~ dg / S(A(g))``: tabulated on a logarithmic grid
+    of ``g`` (spacing <= 0.02 in ``ln g``, 4-point Gauss-Legendre per panel) and inverted with a
+    cubic spline of ``ln G~`` against ``ln G`` (relative error ~1e-9).  The Xu correction is
+    explicit, ``G = G~ / (gamma + (1 - gamma) A(G~))``, and is inverted the same way.  This is the
+    continuum limit of the step-by-step implicit recipe (xylcsi), with no q-discretisation error.
+
+    Parameters
+    ----------
+    variance : array_like
+        Uncorrected ``G(q)`` in Pa^2 (>= 0), e.g. from :func:`stress_variance`.
+    pressure : float
+        Nominal (or effective) pressure in Pa, > 0.
+    correction : str
+        One of :data:`CORRECTIONS`.
+    gamma : float
+        ``gamma`` of the Yang-Persson and Xu corrections, in (0, 1].
+    hardness : float or None
+        Indentation hardness in Pa; the area inside ``S(A)`` is then elastic + plastic.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``G~`` at each ``variance`` (Pa^2).
+    """
+    check_correction(correction, gamma)
+    require_positive("pressure", pressure, "Pa")
+    g_in = np.asarray(variance, dtype=float)
+    if correction == "none" or g_in.size == 0 or np.max(g_in) <= 0:
+        return g_in.copy()
+    lo = _SMALLEST_TABLE_RATIO * pressure**2
+    hi = max(float(np.max(g_in)), lo) * 1.01  # G(g) >= g for every correction (S <= 1): g_hi = max G suffices
+    log_lo, log_hi = np.log(lo), np.log(hi)
+    log_g = np.linspace(log_lo, log_hi, max(int(np.ceil((log_hi - log_lo) / _CORRECTION_TABLE_STEP)), 8) + 1)
+    g_table = np.exp(log_g)
+    if correction == "xu":
+        g_of_table = g_table / (gamma + (1.0 - gamma) * _total_area(g_table, pressure, hardness))
+    else:
+        nodes, weights = _GAUSS_LEGENDRE
+        half = 0.5 * np.diff(log_g)
+        log_nodes = (0.5 * (log_g[:-1] + log_g[1:]))[:, None] + half[:, None] * nodes
+        g_nodes = np.exp(log_nodes)
+        inverse_s = 1.0 / correction_factor(correction, _total_area(g_nodes, pressure, hardness), gamma)
+        pieces = half * np.sum(weights * g_nodes * inverse_s, axis=1)  # int e^l / S dl per panel
+        # below the table A = 1 and S(1) = 1: int_0^lo dg / S = lo
+        g_of_table = lo + np.concatenate(([0.0], np.cumsum(pieces)))
+    result = np.empty_like(g_in)
+    small = g_in <= g_of_table[0]
+    result[small] = g_in[small] * (g_table[0] / g_of_table[0])  # A = 1 there: G~ = G / S(1) = G
+    spline = CubicSpline(np.log(g_of_table), log_g)
+    result[~small] = np.exp(spline(np.log(g_in[~small])))
+    return result
+
+
+def _total_area(variance, pressure, hardness):
+    areas = contact_areas(variance, pressure, hardness)
+    return areas.elastic + areas.plastic

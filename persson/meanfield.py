@@ -1,0 +1,735 @@
+"""Persson mean-field theory of a finger on a touchscreen, with electroadhesion (PNAS 2018 SI, part B).
+
+:class:`MeanField` tabulates everything that depends only on the roughness and the solid once
+(the q grid, ``G(q)``, ``h_rms(zeta)``, the separation kernel); :meth:`MeanField.solve` then
+returns a :class:`MeanFieldSolution` for one nominal pressure, optionally with an electroadhesion
+law (:class:`persson.electro.Electroadhesion`):
+
+* contact area and contact-pressure distribution (reference sheet 1.1-1.4, :mod:`persson.contact`);
+* mean separation and ``P_u(u)`` (sheet 2.1-2.2, :mod:`persson.separation`);
+* the self-consistent effective pressure ``p_eff = p0 + <sigma_adh>(p_eff)`` (sheet 3.2, Persson,
+  J. Chem. Phys. 148, 144701 (2018)), with every root on ``[p0, p0 + max sigma_adh]``;
+* the densities of gap field, electroadhesive stress and ``S(x)`` (SI eqs. B1-B5, sheet 3.3);
+* the frequency dependence ``A_on/A_off`` (SI Fig. S5, sheet 3.4) by either averaging route.
+
+Units: SI throughout (Pa, m, V, Hz).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple, Sequence
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from ._validation import require_finite, require_positive
+from .contact import (
+    DEFAULT_CORRECTION,
+    DEFAULT_GAMMA,
+    check_correction,
+    contact_areas,
+    corrected_variance,
+    pressure_distribution,
+    real_effective_modulus,
+    stress_variance,
+)
+from .separation import SeparationDistribution, SeparationGrid
+
+ROUTES = ("stress-averaged", "area-averaged")
+"""Time-averaging routes of the frequency dependence (reference sheet 3.4): ``"stress-averaged"``
+(the SI's: the period-averaged stress, SI B4, enters the contact mechanics) and ``"area-averaged"``
+(the quasi-static area under the instantaneous stress, averaged over a period)."""
+
+_SMALLEST_OFFSET = 1e-6  # first node after q0 at q0 (1 + 1e-6), reference sheet 2.2 recipe
+_STRESS_PROBE = np.concatenate(([0.0], np.geomspace(1e-12, 1.0, 241)))  # gaps (m) probing sup sigma(u)
+_RANGE_EXTENSIONS = 8
+
+
+class SelfConsistencyError(RuntimeError):
+    """The self-consistency ``p_eff = p0 + <sigma_adh>(p_eff)`` did not converge.
+
+    Attributes
+    ----------
+    iterations : int
+        Iterations (function evaluations of the root refinement or range extensions) spent.
+    residual : float
+        ``p0 + <sigma_adh>(p) - p`` in Pa at the last iterate.
+    bracket : tuple of float
+        The pressure interval (Pa) that was searched.
+    """
+
+    def __init__(self, message: str, iterations: int, residual: float, bracket: tuple[float, float]):
+        super().__init__(f"{message} (iterations={iterations}, residual={residual!r} Pa, "
+                         f"bracket={bracket!r} Pa)")
+        self.iterations = iterations
+        self.residual = residual
+        self.bracket = bracket
+
+
+class Root(NamedTuple):
+    """A root of a residual found by :func:`find_roots`: its location and whether the residual
+    falls through zero there (``stable``: positive below, negative above)."""
+
+    value: float
+    stable: bool
+
+
+def log_scan(lower: float, upper: float, step: float, minimum: int = 8) -> np.ndarray:
+    """Logarithmically spaced points from ``lower`` to ``upper`` (> lower > 0), ``ln`` spacing <= ``step``."""
+    require_positive("lower", lower)
+    if not upper > lower:
+        raise ValueError(f"upper must be > lower = {lower!r}, got {upper!r}")
+    return np.geomspace(lower, upper, max(minimum, int(np.ceil(np.log(upper / lower) / step)) + 1))
+
+
+def find_roots(residual, points, values, args: tuple = (), max_iterations: int = 100,
+               ceiling: float = np.inf) -> list[Root]:
+    """All roots of ``residual(p, *args)`` bracketed by a scan, refined with Brent's method.
+
+    Used for the self-consistency ``p_eff = p0 + <sigma_adh>(p_eff)`` (reference sheet 3.2), whose
+    residual is > 0 at ``p0`` and <= 0 at ``p0 + sup sigma``.  Every sign change between
+    consecutive scan points is refined with ``scipy.optimize.brentq`` (relative tolerance 1e-12)
+    and exact zeros are kept; two roots between the same pair of scan points are not resolved.
+    Where the residual is still > 0 at the last point, the range is doubled (at most 8 times,
+    never beyond ``ceiling``).
+
+    Parameters
+    ----------
+    residual : callable
+        ``residual(p, *args) -> float``.
+    points : array_like
+        Increasing, positive scan points (e.g. :func:`log_scan`; same unit as ``p``, e.g. Pa).
+    values : array_like
+        ``residual`` at ``points``.
+    args : tuple
+        Extra arguments of ``residual``.
+    max_iterations : int
+        Iteration limit of each Brent refinement.
+    ceiling : float
+        Largest admissible ``p`` for the range extension.
+
+    Returns
+    -------
+    list of Root
+        By increasing value.
+
+    Raises
+    ------
+    SelfConsistencyError
+        A refinement did not converge, or no root was found.
+    """
+    points, values = np.array(points, dtype=float), np.array(values, dtype=float)
+    if points.shape != values.shape or points.size < 2 or not np.all(np.diff(points) > 0):
+        raise ValueError("points must be >= 2 increasing scan points with one residual value each")
+    extensions = 0
+    while values[-1] > 0:
+        if extensions == _RANGE_EXTENSIONS or points[-1] >= ceiling:
+            raise SelfConsistencyError("no root of the self-consistency below the upper bound",
+                                       extensions, float(values[-1]), (float(points[0]), float(points[-1])))
+        extensions += 1
+        points = np.append(points, min(2.0 * points[-1], ceiling))
+        values = np.append(values, residual(points[-1], *args))
+    roots = [Root(float(p), bool(previous > 0)) for p, v, previous in zip(points[1:], values[1:], values[:-1])
+             if v == 0]
+    if values[0] == 0:
+        roots.append(Root(float(points[0]), bool(values[1] < 0)))
+    for k in np.flatnonzero(values[:-1] * values[1:] < 0):
+        bracket = (float(points[k]), float(points[k + 1]))
+        root, info = brentq(residual, *bracket, args=args, xtol=1e-12 * bracket[0], rtol=1e-12,
+                            maxiter=max_iterations, full_output=True, disp=False)
+        if not info.converged:
+            raise SelfConsistencyError("root refinement did not converge", info.iterations,
+                                       float(residual(root, *args)), bracket)
+        roots.append(Root(float(root), bool(values[k] > 0)))
+    return sorted(roots)
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One root of the self-consistency ``p_eff = p0 + <sigma_adh>(p_eff)``.
+
+    Attributes
+    ----------
+    effective_pressure : float
+        ``p_eff`` in Pa.
+    mean_adhesive_stress : float
+        ``<sigma_adh>(p_eff)`` in Pa.
+    area_fraction : float
+        ``A/A0`` at ``p_eff`` (dimensionless).
+    mean_separation : float
+        ``u(p_eff)`` in m.
+    stable : bool
+        True where ``d<sigma_adh>/dp < 1`` (the residual falls through zero), i.e. the branch a
+        quasi-static loading can sit on.
+    """
+
+    effective_pressure: float
+    mean_adhesive_stress: float
+    area_fraction: float
+    mean_separation: float
+    stable: bool
+
+
+class AreaCurve(NamedTuple):
+    """Relative contact area against magnification (reference sheet 1.1).
+
+    Attributes
+    ----------
+    q : numpy.ndarray
+        Wavevectors in 1/m.
+    magnification : numpy.ndarray
+        ``zeta = q / q0`` (dimensionless).
+    area_fraction : numpy.ndarray
+        ``A(zeta)/A0`` (dimensionless, elastic + plastic).
+    """
+
+    q: np.ndarray
+    magnification: np.ndarray
+    area_fraction: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class _ContactState:
+    """Everything the mean field gives at one (effective) pressure, without electroadhesion."""
+
+    pressure: float
+    corrected_variance: np.ndarray  # G~(q_k), Pa^2
+    elastic: np.ndarray  # A_el(q_k)/A0
+    plastic: np.ndarray  # A_pl(q_k)/A0
+    distribution: SeparationDistribution
+
+    @property
+    def area(self) -> np.ndarray:
+        return self.elastic + self.plastic
+
+    def adhesive_stress(self, law) -> float:
+        """``<sigma_adh> = A sigma(0) + int P_u^cont sigma(u) du`` in Pa (sheet 3.2)."""
+        nodes, weights = self.distribution.quadrature()
+        return float(self.distribution.delta_weight * law.stress(0.0) + weights @ law.stress(nodes))
+
+
+@dataclass(frozen=True, eq=False)
+class MeanFieldSolution:
+    """The mean-field answer at one nominal pressure (returned by :meth:`MeanField.solve`).
+
+    Attributes
+    ----------
+    pressure : float
+        Nominal pressure ``p0`` in Pa.
+    effective_pressure : float
+        ``p_eff = p0 + <sigma_adh>`` in Pa (equals ``pressure`` without electroadhesion); the
+        default branch, reached by continuation from ``V0 = 0``.
+    mean_adhesive_stress : float
+        ``<sigma_adh>(p_eff)`` in Pa (0 without electroadhesion).
+    area_fraction : float
+        Relative contact area ``A/A0`` at the largest magnification (elastic + plastic).
+    elastic_area_fraction, plastic_area_fraction : float
+        Its elastic part and the part at the hardness (0 without a hardness).
+    mean_separation : float
+        Average interfacial separation ``u(p_eff)`` in m (sheet 2.1).
+    branches : tuple of Branch
+        Every root of the self-consistency found on ``[p0, p0 + max sigma_adh]``, by increasing
+        ``p_eff``; ``branches[0]`` is the default.
+    electroadhesion : object or None
+        The electroadhesion law used (``stress(u)`` in Pa), or None.
+    hardness : float or None
+        Indentation hardness in Pa, or None.
+    area_vs_magnification : AreaCurve
+        ``A(zeta)/A0`` on the q grid.
+    pressure_variance : float
+        The (corrected) ``G~(q1)`` in Pa^2 of the contact-pressure distribution.
+    separation_distribution : persson.separation.SeparationDistribution
+        The discrete ``P_u`` (delta weight, Gaussian weights, centres, widths).
+    """
+
+    pressure: float
+    effective_pressure: float
+    mean_adhesive_stress: float
+    area_fraction: float
+    elastic_area_fraction: float
+    plastic_area_fraction: float
+    mean_separation: float
+    branches: tuple[Branch, ...]
+    electroadhesion: object | None
+    hardness: float | None
+    area_vs_magnification: AreaCurve = field(repr=False)
+    pressure_variance: float
+    separation_distribution: SeparationDistribution = field(repr=False)
+
+    # --- interfacial separation (sheet 2.2) -------------------------------------------------
+    @property
+    def separation_delta_weight(self) -> float:
+        """Weight of ``delta(u)`` in ``P_u``: the relative contact area (dimensionless)."""
+        return self.area_fraction
+
+    def separation_pdf(self, separation):
+        """Continuous part of ``P_u(u)`` in 1/m at ``separation`` (m); with the delta weight it integrates to 1."""
+        return self.separation_distribution.pdf(separation)
+
+    # --- contact pressure (sheet 1.1, 1.4) ---------------------------------------------------
+    def pressure_pdf(self, stress):
+        """Contact-stress density ``P(sigma)`` per *nominal* area, 1/Pa; integrates to ``A_el/A0``.
+
+        Parameters
+        ----------
+        stress : array_like
+            Contact stress in Pa (compressive > 0).
+        """
+        return pressure_distribution(stress, self.pressure_variance, self.effective_pressure, self.hardness)
+
+    def pressure_pdf_in_contact(self, stress):
+        """Contact-stress density normalised in the contact area, ``P(sigma) / (A/A0)``, 1/Pa.
+
+        Integrates to ``A_el/A`` (1 without hardness).  Fig. S8 does not say which normalisation
+        it shows (sheet 1.1), hence both.
+        """
+        return self.pressure_pdf(stress) / self.area_fraction
+
+    @property
+    def pressure_delta_weight(self) -> float:
+        """Weight (per nominal area) of the delta of the contact stress at ``sigma = hardness``."""
+        return self.plastic_area_fraction
+
+    # --- electric field, electroadhesive stress, S function (SI B1-B5) ---------------------
+    def _law(self):
+        law = self.electroadhesion
+        if law is None or not hasattr(law, "separation_at_stress") or law.voltage == 0:
+            raise ValueError("electroadhesion: the field and stress densities need a solve with an "
+                             "Electroadhesion law of non-zero voltage")
+        return law
+
+    @property
+    def field_delta_weight(self) -> float:
+        """Weight of the delta of ``P_E`` at ``E = max_field`` (the contact area, dimensionless)."""
+        return self.area_fraction
+
+    @property
+    def stress_delta_weight(self) -> float:
+        """Weight of the delta of ``P_sigma`` at ``sigma = max_stress`` (the contact area)."""
+        return self.area_fraction
+
+    def field_pdf(self, e_field):
+        """Continuous part of the gap-field density ``P_E(E)`` in m/V (SI B3).
+
+        ``P_E = P_u(u(E)) |du/dE|`` with ``u(E)`` from ``E = V0 / |u + h0|`` (SI B2; ``(u + h0)^2 / V0``
+        for real ``h0``); 0 outside ``0 < E < max_field``.  The contact area is the delta at
+        ``max_field`` (:attr:`field_delta_weight`).
+
+        Parameters
+        ----------
+        e_field : array_like
+            Field amplitude in V/m.
+        """
+        law = self._law()
+        e_field = np.asarray(e_field, dtype=float)
+        u = law.separation_at_field(e_field)
+        valid = np.isfinite(u) & (e_field > 0) & (e_field < law.max_field)
+        u = np.where(valid, u, 1.0)
+        # sigma is proportional to E^2: dE/du = E sigma'(u) / (2 sigma(u))
+        slope = np.abs(e_field * law.stress_derivative(u) / (2.0 * law.stress(u)))
+        return np.where(valid, self.separation_pdf(u) / slope, 0.0)[()]
+
+    def stress_pdf(self, stress):
+        """Continuous part of the electroadhesive-stress density ``P_sigma`` in 1/Pa (SI B5).
+
+        ``P_sigma = P_u(u(sigma)) / |d sigma / du|`` (``2 (u + h0)^3 P_u / (eps0 V0^2)`` for the ac
+        law with real ``h0``); 0 outside ``0 < sigma < max_stress``.  The contact area is the delta
+        at ``max_stress`` (:attr:`stress_delta_weight`).
+
+        Parameters
+        ----------
+        stress : array_like
+            Attractive stress in Pa.
+        """
+        law = self._law()
+        stress = np.asarray(stress, dtype=float)
+        u = law.separation_at_stress(stress)
+        valid = np.isfinite(u) & (stress > 0) & (stress < law.max_stress)
+        u = np.where(valid, u, 1.0)
+        return np.where(valid, self.separation_pdf(u) / np.abs(law.stress_derivative(u)), 0.0)[()]
+
+    def stress_contribution(self, log10_stress):
+        """The SI's ``S(x) = ln(10) sigma^2 P_sigma(sigma)`` with ``x = log10(sigma / Pa)``, in Pa.
+
+        ``int S dx`` is the continuous part of ``<sigma_adh>``; the contact area adds
+        ``stress_delta_weight * max_stress`` (SI text on Fig. S10).
+
+        Parameters
+        ----------
+        log10_stress : array_like
+            ``x = log10(sigma / 1 Pa)`` (dimensionless).
+        """
+        stress = 10.0 ** np.asarray(log10_stress, dtype=float)
+        return np.log(10.0) * stress**2 * self.stress_pdf(stress)
+
+
+@dataclass(frozen=True, eq=False)
+class MeanField:
+    """Persson mean-field contact of a rough rigid counter-surface on an elastic (layered) solid.
+
+    Parameters
+    ----------
+    psd : object
+        Roughness spectrum (:class:`persson.spectrum.SelfAffinePSD` or ``TabulatedPSD``): callable
+        ``C(q)`` in m^4 with ``q_min``, ``q_max`` (1/m) and exact ``cumulative_moment(order, q)``.
+    solid : object
+        Elastic solid with ``effective_modulus(q) = 2 / (q M_zz(q))`` in Pa (any of
+        :mod:`persson.solids`).  A complex (viscoelastic) modulus with a non-zero imaginary part is
+        refused: pass the elastic limit you mean.
+    correction : {"none", "yang-persson", "wang-muser", "xu"}
+        Small-contact correction of the area (:data:`persson.contact.CORRECTIONS`).  Default
+        "yang-persson": it is Persson's own choice in his papers of the PNAS 2018 period and uses
+        the same ``gamma`` as the separation formula; "none" is Persson 2001 exactly, which
+        underestimates the small-load area by about 1.25 against GFMD/BEM (reference sheet 1.1, 1.3).
+        The SI does not say which one the paper used.
+    gamma : float
+        The single ``gamma`` (dimensionless, in (0, 1]; default 0.45) of the separation formula
+        (sheet 2.1) and of the Yang-Persson and Xu corrections; Wang-Muser has its own 5/9.
+    hardness : float or None
+        Indentation hardness ``sigma_Y`` in Pa (> 0), or None (default, purely elastic: the SI's
+        contact stresses are of order ``E_SC``, sheet 1.4).
+    q_min, q_max : float, optional
+        Wavevector range in 1/m (default: the spectrum's ``q_min``, ``q_max``).  ``q_min`` defines
+        the magnification ``zeta = q / q_min``.
+    q_points : int
+        Number of q nodes (>= 16; default 400): ``q0 (1 + 10^linspace(-6, log10(q1/q0 - 1)))``,
+        dense next to ``q0`` (sheet 2.2).  The mean separation is accurate to about 1e-7
+        (half-space) and 2e-6 (a stiff 20 um coating on a soft substrate) at 400 nodes; the
+        electroadhesive stress, which samples ``P_u`` near contact, converges more slowly
+        (``p_eff`` changes by about 1e-5 relative between 400 and 800 nodes).
+    scan_step : float
+        Spacing in ``ln p`` of the scan that brackets the roots of the self-consistency on
+        ``[p0, p0 + max sigma_adh]`` (> 0; default 0.15, at least 8 points).  Two roots closer
+        than one step (about 16 % in pressure) are not separated.
+    max_iterations : int
+        Iteration limit of each root refinement (Brent's method, >= 1; default 100).
+
+    Notes
+    -----
+    With a hardness, the area inside ``S(A)`` of the corrections and the area that leaves contact
+    in ``P_u`` are elastic + plastic; the separation formula itself stays elastic (sheet 2.1 has
+    no plastic form).
+    """
+
+    psd: object
+    solid: object
+    correction: str = DEFAULT_CORRECTION
+    gamma: float = DEFAULT_GAMMA
+    hardness: float | None = None
+    q_min: float | None = None
+    q_max: float | None = None
+    q_points: int = 400
+    scan_step: float = 0.15
+    max_iterations: int = 100
+    _q: np.ndarray = field(init=False, repr=False)
+    _variance: np.ndarray = field(init=False, repr=False)
+    _grid: SeparationGrid = field(init=False, repr=False)
+
+    def __post_init__(self):
+        check_correction(self.correction, self.gamma)
+        if self.hardness is not None:
+            require_positive("hardness", self.hardness, "Pa")
+        require_positive("scan_step", self.scan_step, "(in ln p)")
+        for name in ("q_points", "max_iterations"):
+            value = getattr(self, name)
+            low = {"q_points": 16, "max_iterations": 1}[name]
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        q0 = float(self.psd.q_min if self.q_min is None else self.q_min)
+        q1 = float(self.psd.q_max if self.q_max is None else self.q_max)
+        require_positive("q_min", q0, "1/m")
+        require_positive("q_max", q1, "1/m")
+        if not q1 > q0 * (1.0 + 1e-5):
+            raise ValueError(f"q_max must be > q_min (1 + 1e-5) = {q0 * (1 + 1e-5)!r} 1/m, got {q1!r}")
+        offsets = np.logspace(np.log10(_SMALLEST_OFFSET), np.log10(q1 / q0 - 1.0), self.q_points - 1)
+        q = np.concatenate(([q0], q0 * (1.0 + offsets)))
+        q[-1] = q1
+        with_midpoints = np.empty(2 * q.size - 1)
+        with_midpoints[::2], with_midpoints[1::2] = q, np.sqrt(q[:-1] * q[1:])
+        variance = stress_variance(self.psd, self.solid, with_midpoints)
+        heights = np.asarray(self.psd.cumulative_moment(0, q), dtype=float)
+        roughness_variance = np.maximum(heights[-1] - heights, 0.0)
+        if not (variance[-1] > 0 and roughness_variance[0] > 0):
+            raise ValueError(f"psd: the spectrum C(q) is zero on the q range [{q0!r}, {q1!r}] 1/m; "
+                             "give a spectrum with roughness inside it")
+        modulus = real_effective_modulus(self.solid, with_midpoints)
+        object.__setattr__(self, "_q", q)
+        object.__setattr__(self, "_variance", variance[::2])
+        object.__setattr__(self, "_grid", SeparationGrid.build(with_midpoints, variance, modulus,
+                                                               roughness_variance, self.gamma))
+
+    # --- tabulated quantities -----------------------------------------------------------------
+    @property
+    def q(self) -> np.ndarray:
+        """The q nodes in 1/m (a copy)."""
+        return self._q.copy()
+
+    @property
+    def stress_variance(self) -> np.ndarray:
+        """Uncorrected ``G(q)`` at the nodes in Pa^2 (a copy; sheet 1.1-1.2)."""
+        return self._variance.copy()
+
+    def separation_asymptote(self):
+        """Large-separation asymptote ``u0 ln(p_ref / p)`` of the mean separation (sheet 2.1).
+
+        Returns
+        -------
+        persson.separation.SeparationAsymptote
+            ``decay_length`` u0 in m and ``reference_pressure`` in Pa.
+        """
+        return self._grid.asymptote()
+
+    def mean_separation(self, pressure: float) -> float:
+        """Mean interfacial separation ``u(p)`` in m without electroadhesion (sheet 2.1).
+
+        Parameters
+        ----------
+        pressure : float
+            Pressure in Pa (> 0).
+        """
+        return self._grid.mean_separation(pressure)
+
+    # --- one pressure -------------------------------------------------------------------------
+    def _state(self, pressure: float) -> _ContactState:
+        if self.hardness is not None and not pressure < self.hardness:
+            raise ValueError(f"pressure must be < hardness ({self.hardness!r} Pa), got {pressure!r} Pa")
+        variance = corrected_variance(self._variance, pressure, self.correction, self.gamma, self.hardness)
+        areas = contact_areas(variance, pressure, self.hardness)
+        area = areas.elastic + areas.plastic
+        return _ContactState(pressure=pressure, corrected_variance=variance,
+                             elastic=np.asarray(areas.elastic), plastic=np.asarray(areas.plastic),
+                             distribution=self._grid.distribution(area, pressure))
+
+    def _adhesive_stress(self, pressure: float, law) -> float:
+        return self._state(pressure).adhesive_stress(law)
+
+    def _residual(self, pressure: float, nominal: float, law) -> float:
+        return nominal + self._adhesive_stress(pressure, law) - pressure
+
+    def _ceiling(self) -> float:
+        return np.inf if self.hardness is None else self.hardness * (1.0 - 1e-9)
+
+    def _branches(self, nominal: float, law, table=None) -> list[Root]:
+        """Every root (Pa) of ``p0 + <sigma_adh>(p) - p`` on ``[p0, p0 + sup sigma]``.
+
+        ``table``: optional ``(pressures, <sigma_adh>)`` scanned once for a whole sweep (the
+        adhesive stress at a given pressure does not depend on ``p0``).
+        """
+        upper = min(nominal + float(np.max(law.stress(_STRESS_PROBE))), self._ceiling())
+        if table is None:
+            points = log_scan(nominal, upper, self.scan_step)
+            values = [self._residual(p, nominal, law) for p in points]
+        else:
+            pressures, stresses = table
+            inside = (pressures > nominal * (1 + 1e-12)) & (pressures < upper * (1 - 1e-12))
+            points = np.concatenate(([nominal], pressures[inside], [upper]))
+            values = np.concatenate(([self._residual(nominal, nominal, law)],
+                                     nominal + stresses[inside] - pressures[inside],
+                                     [self._residual(upper, nominal, law)]))
+        return find_roots(self._residual, points, values, args=(nominal, law),
+                          max_iterations=self.max_iterations, ceiling=self._ceiling())
+
+    def solve(self, pressure: float, electroadhesion=None) -> MeanFieldSolution:
+        """Contact area, separation, distributions and effective pressure at nominal ``pressure``.
+
+        Parameters
+        ----------
+        pressure : float
+            Nominal pressure ``p0`` in Pa (> 0; < hardness when one is set).
+        electroadhesion : object, optional
+            An electroadhesion law with ``stress(u)`` (Pa, attractive) for gaps ``u`` in m, e.g.
+            :class:`persson.electro.Electroadhesion` (its ``mode`` names the 1/4 or 1/2 factor) or
+            ``Electroadhesion.at_phase(...)``.  The field and stress densities need an
+            ``Electroadhesion``.
+
+        Returns
+        -------
+        MeanFieldSolution
+            The default branch (the lowest root: with ``<sigma_adh>`` growing as ``V0^2`` at every
+            ``p``, continuation from ``V0 = 0`` follows the lowest root, jumping up where it
+            disappears) plus all branches.
+
+        Raises
+        ------
+        ValueError
+            Bad pressure.
+        SelfConsistencyError
+            The root refinement did not converge, or no root was found.
+        """
+        return self._solve(pressure, electroadhesion)
+
+    def _solve(self, pressure, electroadhesion, table=None) -> MeanFieldSolution:
+        require_positive("pressure", pressure, "Pa")
+        pressure = float(pressure)
+        if electroadhesion is None or float(np.max(electroadhesion.stress(_STRESS_PROBE))) == 0.0:
+            roots = [Root(pressure, True)]
+        else:
+            roots = self._branches(pressure, electroadhesion, table)
+        branches, states = [], []
+        for root, stable in roots:
+            state = self._state(root)
+            adhesion = 0.0 if electroadhesion is None else state.adhesive_stress(electroadhesion)
+            branches.append(Branch(effective_pressure=root, mean_adhesive_stress=adhesion,
+                                   area_fraction=float(state.area[-1]),
+                                   mean_separation=self._grid.mean_separation(root), stable=stable))
+            states.append(state)
+        default, state = branches[0], states[0]
+        return MeanFieldSolution(
+            pressure=pressure, effective_pressure=default.effective_pressure,
+            mean_adhesive_stress=default.mean_adhesive_stress, area_fraction=default.area_fraction,
+            elastic_area_fraction=float(state.elastic[-1]), plastic_area_fraction=float(state.plastic[-1]),
+            mean_separation=default.mean_separation, branches=tuple(branches),
+            electroadhesion=electroadhesion, hardness=self.hardness,
+            area_vs_magnification=AreaCurve(q=self._q.copy(), magnification=self._q / self._q[0],
+                                            area_fraction=state.area.copy()),
+            pressure_variance=float(state.corrected_variance[-1]),
+            separation_distribution=state.distribution)
+
+    # --- sweeps ---------------------------------------------------------------------------------
+    def sweep(self, pressures: Sequence[float], electroadhesion=None) -> pd.DataFrame:
+        """:meth:`solve` for each nominal pressure (Pa); one row per pressure (default branch).
+
+        With electroadhesion, ``<sigma_adh>(p)`` is scanned once on the union of the pressure ranges
+        (it does not depend on ``p0``), so a sweep costs about one scan plus a root refinement per
+        pressure.
+
+        Columns: ``pressure_pa``, ``effective_pressure_pa``, ``mean_adhesive_stress_pa``,
+        ``area_fraction``, ``elastic_area_fraction``, ``plastic_area_fraction``,
+        ``mean_separation_m``, ``branch_count``.
+        """
+        pressures = np.atleast_1d(np.asarray(pressures, dtype=float))
+        require_positive("pressures", pressures, "Pa")
+        table = None
+        if electroadhesion is not None and float(np.max(electroadhesion.stress(_STRESS_PROBE))) > 0:
+            # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
+            upper = min(float(np.max(pressures)) + float(np.max(electroadhesion.stress(_STRESS_PROBE))),
+                        self._ceiling())
+            scan = log_scan(float(np.min(pressures)), upper, self.scan_step)
+            table = (scan, np.array([self._adhesive_stress(p, electroadhesion) for p in scan]))
+        return pd.DataFrame([_summary(self._solve(p, electroadhesion, table)) for p in pressures])
+
+    def voltage_sweep(self, pressure: float, voltages: Sequence[float], electroadhesion,
+                      all_branches: bool = False) -> pd.DataFrame:
+        """:meth:`solve` at nominal ``pressure`` (Pa) for each voltage (V) of ``electroadhesion``.
+
+        Parameters
+        ----------
+        pressure : float
+            Nominal pressure in Pa.
+        voltages : sequence of float
+            Voltages in V, applied with ``electroadhesion.with_voltage(V)``.  ``<sigma_adh>(p)`` is
+            scanned once at the largest voltage and scaled as ``V^2`` (the Maxwell stress's scaling).
+        electroadhesion : persson.electro.Electroadhesion
+            The law (h0, mode, frequency) whose voltage is varied.
+        all_branches : bool
+            False: one row per voltage (the default branch) with ``branch_count``.  True: one row
+            per branch with ``branch_index`` (0 = default), ``stable`` and ``is_default``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``voltage_v`` plus the columns of :meth:`sweep`.
+        """
+        require_positive("pressure", pressure, "Pa")
+        voltages = np.atleast_1d(np.asarray(voltages, dtype=float))
+        require_finite("voltage", voltages)
+        table = self._voltage_table(pressure, voltages, electroadhesion)
+        rows = []
+        for voltage in voltages:
+            law = electroadhesion.with_voltage(float(voltage))
+            scaled = None if table is None else (table[0], table[1] * (voltage / table[2]) ** 2)
+            solution = self._solve(pressure, law, scaled)
+            if not all_branches:
+                rows.append({"voltage_v": float(voltage), **_summary(solution)})
+                continue
+            for index, branch in enumerate(solution.branches):
+                rows.append({"voltage_v": float(voltage), "pressure_pa": solution.pressure,
+                             "effective_pressure_pa": branch.effective_pressure,
+                             "mean_adhesive_stress_pa": branch.mean_adhesive_stress,
+                             "area_fraction": branch.area_fraction,
+                             "mean_separation_m": branch.mean_separation,
+                             "branch_index": index, "stable": branch.stable, "is_default": index == 0})
+        return pd.DataFrame(rows)
+
+    def _voltage_table(self, pressure, voltages, electroadhesion):
+        """``(pressures, <sigma_adh>, V_top)`` scanned once at the largest |V|, or None.
+
+        The Maxwell stress scales as ``V^2`` at every gap, so ``<sigma_adh>(p)`` at another voltage
+        is this table times ``(V / V_top)^2``; the scaling is checked on the probe gaps first.
+        """
+        top = float(np.max(np.abs(voltages)))
+        if top == 0.0:
+            return None
+        law = electroadhesion.with_voltage(top)
+        half = electroadhesion.with_voltage(0.5 * top)
+        if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
+            return None
+        upper = min(pressure + float(np.max(law.stress(_STRESS_PROBE))), self._ceiling())
+        scan = log_scan(pressure, upper, self.scan_step)
+        return scan, np.array([self._adhesive_stress(p, law) for p in scan]), top
+
+    def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
+                        route: str = "stress-averaged", phases: int = 16) -> pd.DataFrame:
+        """``A_on/A_off`` against drive frequency (SI Fig. S5, reference sheet 3.4).
+
+        ``h0(omega)`` is the complex series thickness of the electroadhesion's dielectric stack
+        (``electroadhesion.with_frequency(f)``).
+
+        Parameters
+        ----------
+        pressure : float
+            Nominal pressure in Pa.
+        frequencies : sequence of float
+            Drive frequencies in Hz (>= 0).
+        electroadhesion : persson.electro.Electroadhesion
+            Law built from ``dielectric_layers``, ``mode="ac"`` for the area-averaged route.
+        route : {"stress-averaged", "area-averaged"}
+            ``"stress-averaged"`` (SI, default): the period-averaged stress (SI B4) in one solve.
+            ``"area-averaged"``: the quasi-static area under the instantaneous stress at
+            ``phases`` drive phases ``omega t = pi (i + 1/2) / phases`` (the stress has period pi),
+            averaged (the default branch at each phase).
+        phases : int
+            Phases per half period for the area-averaged route (>= 2).
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``frequency_hz``, ``area_ratio`` (A_on/A_off), ``area_fraction_on``,
+            ``area_fraction_off``, ``effective_pressure_pa`` (period mean for the area-averaged
+            route), ``h0_real_m``, ``h0_imag_m``.
+        """
+        if route not in ROUTES:
+            raise ValueError(f"route must be one of {ROUTES}, got {route!r}")
+        if isinstance(phases, bool) or not isinstance(phases, (int, np.integer)) or phases < 2:
+            raise ValueError(f"phases must be an integer >= 2, got {phases!r}")
+        if route == "area-averaged" and electroadhesion.mode != "ac":
+            raise ValueError("route='area-averaged' needs an electroadhesion with mode='ac' (a drive "
+                             f"V0 cos(omega t)), got mode={electroadhesion.mode!r}")
+        area_off = self.solve(pressure).area_fraction
+        phase_values = np.pi * (np.arange(phases) + 0.5) / phases
+        rows = []
+        for frequency in np.atleast_1d(np.asarray(frequencies, dtype=float)):
+            if not frequency >= 0:
+                raise ValueError(f"frequencies must be >= 0 Hz, got {frequency!r}")
+            law = electroadhesion.with_frequency(float(frequency))
+            if route == "stress-averaged":
+                solutions = [self.solve(pressure, law)]
+            else:
+                solutions = [self.solve(pressure, law.at_phase(phase)) for phase in phase_values]
+            area_on = float(np.mean([s.area_fraction for s in solutions]))
+            h0 = complex(law.electrical_thickness)
+            rows.append({"frequency_hz": float(frequency), "area_ratio": area_on / area_off,
+                         "area_fraction_on": area_on, "area_fraction_off": area_off,
+                         "effective_pressure_pa": float(np.mean([s.effective_pressure for s in solutions])),
+                         "h0_real_m": h0.real, "h0_imag_m": h0.imag})
+        return pd.DataFrame(rows)
+
+
+def _summary(solution: MeanFieldSolution) -> dict:
+    return {"pressure_pa": solution.pressure, "effective_pressure_pa": solution.effective_pressure,
+            "mean_adhesive_stress_pa": solution.mean_adhesive_stress,
+            "area_fraction": solution.area_fraction,
+            "elastic_area_fraction": solution.elastic_area_fraction,
+            "plastic_area_fraction": solution.plastic_area_fraction,
+            "mean_separation_m": solution.mean_separation, "branch_count": len(solution.branches)}

@@ -1,0 +1,479 @@
+"""Interfacial separation in Persson's theory: the mean gap u(p) and its distribution P_u(u).
+
+Reference sheet sections 2.1-2.2 (``shared/reference/theory.md``):
+
+* Mean separation (Persson, PRL 99, 125502 (2007); Yang & Persson, JPCM 20, 215214 (2008)), in the
+  layered form (``E_eff(q) = 2 / (q M_zz)`` inside the integral)::
+
+      u(p) = sqrt(pi) int dq q^2 C(q) E_eff(q) s(q) I(s(q) p),   s(q) = 1 / (2 sqrt(G(q))),
+      I(x) = int_x^inf dx'/x' [gamma + 3 (1 - gamma) erf(x')^2] exp(-x'^2).
+
+  With ``t = sqrt(G(q) - G(q0))`` one has ``q^2 C E_eff s dq = (4 / (pi q E_eff)) dt``, so
+  ``u(p) = sqrt(pi) int_0^{t1} m(t) I(p / 2t) dt`` with ``m = 4 / (pi q E_eff) = 2 M_zz / pi``
+  (m/Pa).  The integrand is bounded (``I -> 0`` as ``t -> 0``): the ``(q - q0)^(-1/2)``
+  singularity of ``s`` is removed exactly, and the trapezoidal rule in ``t`` is used.
+  ``I`` is tabulated once: ``gamma E1(x^2) / 2`` in closed form plus the ``erf^2`` term by
+  Gauss-Legendre quadrature.
+* Large-separation asymptote (Persson 2007): ``u ~ u0 ln(p_ref / p)`` with
+  ``u0 = sqrt(pi) gamma int dq q^2 C E_eff s`` (:class:`SeparationAsymptote`).
+* Distribution of separation (Almqvist et al., JMPS 59, 2355 (2011)): a delta of weight
+  ``A(zeta1)/A0`` at ``u = 0`` plus a sum of folded Gaussians over the q intervals, with the
+  "discrete recipe" of sheet 2.2 (per-interval ``Delta A_k`` and ``u_1k``, no numerical gradient).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+import numpy as np
+from scipy.special import erf, erfc, exp1
+
+from ._validation import require_finite, require_positive
+
+EULER_GAMMA = 0.5772156649015329
+"""Euler-Mascheroni constant (dimensionless)."""
+
+_KERNEL_LOG_X = (np.log(1e-14), np.log(9.0))  # I(x) tabulated on ln x in this range
+_KERNEL_POINTS = 16001
+_GAUSS_ORDER = 10
+_PDF_POINTS_PER_DECADE = 60
+_BLOCK_LOG_DROP = 1e-5
+_WIDTH_REACH = 12.0
+_NARROW_RATIO = 8.0  # u1 / h above which a Gaussian is integrated by Gauss-Hermite
+_HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
+
+
+def _gauss_legendre_tail(x: np.ndarray, integrand) -> np.ndarray:
+    """``int_x^inf integrand(t) dt`` at increasing nodes ``x`` (the integrand negligible beyond ``x[-1]``).
+
+    10-point Gauss-Legendre on every interval between consecutive nodes, summed from the right.
+    """
+    nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_ORDER)
+    half = 0.5 * np.diff(x)
+    t = (0.5 * (x[:-1] + x[1:]))[:, None] + half[:, None] * nodes
+    pieces = half * (integrand(t) @ weights)
+    return np.concatenate((np.cumsum(pieces[::-1])[::-1], [0.0]))
+
+
+def _uniform_lookup(position, grid, values):
+    """Linear interpolation of ``values`` on the uniform ``grid`` at ``position``; ``-inf`` beyond the end.
+
+    Positions below the grid get ``values[0]`` (callers replace them).  Equivalent to
+    ``numpy.interp`` with ``right=-inf``, but an index computation instead of a binary search
+    (about 10 times faster on the q-grid matrices).
+    """
+    position = np.asarray(position, dtype=float)
+    scaled = (position - grid[0]) / (grid[1] - grid[0])
+    scaled = np.clip(scaled, 0.0, grid.size - 1.0)
+    index = np.minimum(scaled.astype(np.intp), grid.size - 2)
+    result = values[index] + (scaled - index) * (values[index + 1] - values[index])
+    return np.where(position > grid[-1], -np.inf, result)
+
+
+@dataclass(frozen=True)
+class SeparationKernel:
+    """The inner integral ``I(x)`` of the separation formula (reference sheet 2.1), tabulated once.
+
+    ``I(x) = gamma E1(x^2)/2 + 3 (1 - gamma) J(x)`` with ``J(x) = int_x^inf erf^2 e^{-t^2} / t dt``.
+    ``ln I`` is tabulated on 16001 points of ``ln x`` in ``[ln 1e-14, ln 9]`` and interpolated
+    linearly (relative error < 1e-6 for x < 1, ~1e-4 at x = 6 where I ~ 1e-17).  Below ``x = 1e-14``
+    the exact small-x form ``-gamma ln x + c`` is used (``c = -gamma gamma_E / 2 + 3 (1 - gamma) J(0)``);
+    above ``x = 9`` ``I < 1e-36`` is set to 0.
+
+    Parameters
+    ----------
+    gamma : float
+        The factor ``gamma`` of ``W = P [gamma + (1 - gamma) P^2]`` (dimensionless, in (0, 1]).
+    """
+
+    gamma: float
+    _log_x: np.ndarray = field(init=False, repr=False, compare=False)
+    _log_values: np.ndarray = field(init=False, repr=False, compare=False)
+    _log_head: np.ndarray = field(init=False, repr=False, compare=False)
+    _head_constant: float = field(init=False, repr=False, compare=False)
+    small_x_constant: float = field(init=False, compare=False)
+    """``c`` of ``I(x) = -gamma ln x + c + O(x^2)`` for ``x -> 0`` (dimensionless)."""
+
+    def __post_init__(self):
+        require_finite("gamma", self.gamma)
+        if not 0.0 < self.gamma <= 1.0:
+            raise ValueError(f"gamma must be in (0, 1] (dimensionless), got {self.gamma!r}")
+        log_x = np.linspace(*_KERNEL_LOG_X, _KERNEL_POINTS)
+        x = np.exp(log_x)
+        tail = _gauss_legendre_tail(x, lambda t: erf(t) ** 2 * np.exp(-t * t) / t)
+        values = 0.5 * self.gamma * exp1(x * x) + 3.0 * (1.0 - self.gamma) * tail
+        # L(x) = int_x^inf [gamma + 3 (1-gamma) erf^2] e^{-t^2} / t^2 dt, gamma part in closed form
+        head = (self.gamma * (np.exp(-x * x) / x - np.sqrt(np.pi) * erfc(x))
+                + 3.0 * (1.0 - self.gamma) * _gauss_legendre_tail(x, lambda t: (erf(t) / t) ** 2 * np.exp(-t * t)))
+        object.__setattr__(self, "_log_x", log_x)
+        object.__setattr__(self, "_log_values", np.log(values))
+        object.__setattr__(self, "_log_head", np.log(head))
+        object.__setattr__(self, "_head_constant", float(head[0] - self.gamma / x[0]))
+        # J(0) = J(1e-14) + O(1e-28)
+        object.__setattr__(self, "small_x_constant",
+                           float(-0.5 * self.gamma * EULER_GAMMA + 3.0 * (1.0 - self.gamma) * tail[0]))
+
+    def of_log(self, log_x):
+        """``I`` at ``x = exp(log_x)`` (``log_x = +inf`` gives 0), linear interpolation in ``ln x``."""
+        log_x = np.asarray(log_x, dtype=float)
+        value = np.exp(_uniform_lookup(log_x, self._log_x, self._log_values))
+        below = log_x < self._log_x[0]
+        if np.any(below):
+            value = np.where(below, -self.gamma * log_x + self.small_x_constant, value)
+        return value
+
+    def head_integral(self, pressure, first_t):
+        """``int_0^t1 I(p / 2t) dt = t1 I(y) - (p/2) L(y)``, ``y = p / (2 t1)``, in Pa.
+
+        ``L(y) = int_y^inf [gamma + 3 (1 - gamma) erf^2] e^{-u^2} / u^2 du`` (integration by parts
+        of ``(p/2) int_y^inf I(u) / u^2 du``).  Used for the first q interval of each separation
+        integral, where ``I(p / 2t)`` rises from 0 at ``t = 0`` faster than the grid resolves.
+
+        Parameters
+        ----------
+        pressure : array_like
+            ``p`` in Pa (> 0).
+        first_t : array_like
+            ``t1`` in Pa (> 0).
+        """
+        pressure, first_t = np.asarray(pressure, dtype=float), np.asarray(first_t, dtype=float)
+        log_y = np.log(0.5 * pressure / first_t)
+        head = np.exp(_uniform_lookup(log_y, self._log_x, self._log_head))
+        below = log_y < self._log_x[0]
+        if np.any(below):  # L(y) = gamma / y - gamma sqrt(pi) + 3 (1 - gamma) L_b(0) + O(y)
+            head = np.where(below, self.gamma * np.exp(-log_y) + self._head_constant, head)
+        return first_t * self.of_log(log_y) - 0.5 * pressure * head
+
+    def __call__(self, x):
+        """``I(x)`` for ``x > 0`` (dimensionless)."""
+        x = np.asarray(x, dtype=float)
+        with np.errstate(divide="ignore"):
+            return self.of_log(np.log(x))
+
+
+@dataclass(frozen=True)
+class SeparationAsymptote:
+    """Large-separation (small-load) form ``u(p) = u0 ln(p_ref / p)`` (Persson PRL 2007, sheet 2.1).
+
+    Parameters
+    ----------
+    decay_length : float
+        ``u0 = sqrt(pi) gamma int dq q^2 C E_eff s`` in m.
+    reference_pressure : float
+        ``p_ref`` in Pa (``beta E*`` for a half-space).
+    """
+
+    decay_length: float
+    reference_pressure: float
+
+    def __call__(self, pressure):
+        """Asymptotic mean separation in m at ``pressure`` (Pa, > 0)."""
+        return self.decay_length * np.log(self.reference_pressure / np.asarray(pressure, dtype=float))
+
+
+@dataclass(frozen=True, eq=False)
+class SeparationDistribution:
+    """``P_u(u)`` of Almqvist et al. 2011 (sheet 2.2): a delta at ``u = 0`` plus folded Gaussians.
+
+    ``P_u(u) = delta_weight delta(u) + sum_k w_k [N(u; u1_k, h_k) + N(u; -u1_k, h_k)]`` for
+    ``u >= 0``, where ``N`` is the normal density.
+
+    Parameters
+    ----------
+    delta_weight : float
+        ``A(zeta1)/A0``, the weight of ``delta(u)`` (dimensionless).
+    weights : numpy.ndarray
+        ``Delta A_k = A_k - A_k+1`` per q interval (dimensionless, >= 0).
+    centres : numpy.ndarray
+        ``u1_k`` in m, the mean gap of the area that leaves contact in interval k.
+    widths : numpy.ndarray
+        ``h_k`` in m, the rms height of the roughness not yet resolved (> 0).
+    """
+
+    delta_weight: float
+    weights: np.ndarray
+    centres: np.ndarray
+    widths: np.ndarray
+
+    def pdf(self, separation):
+        """Continuous part of ``P_u`` in 1/m at ``separation`` (m); 0 for ``u < 0``."""
+        u = np.asarray(separation, dtype=float)
+        return np.where(u >= 0, self._density(u.reshape(-1)).reshape(u.shape), 0.0)[()]
+
+    def _density(self, u):
+        inv = 1.0 / self.widths
+        z_minus = (u[:, None] - self.centres) * inv
+        z_plus = (u[:, None] + self.centres) * inv
+        kernel = np.exp(-0.5 * z_minus**2) + np.exp(-0.5 * z_plus**2)
+        return kernel @ (self.weights * inv / np.sqrt(2.0 * np.pi))
+
+    @property
+    def continuous_weight(self) -> float:
+        """``int_0^inf P_u^cont du = sum_k Delta A_k`` (dimensionless)."""
+        return float(np.sum(self.weights))
+
+    @property
+    def mean(self) -> float:
+        """``int u P_u du`` in m, exact for the folded Gaussians."""
+        ratio = self.centres / (np.sqrt(2.0) * self.widths)
+        folded = self.centres * erf(ratio) + self.widths * np.sqrt(2.0 / np.pi) * np.exp(-ratio**2)
+        return float(np.sum(self.weights * folded))
+
+    def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
+        """Nodes (m) and weights (dimensionless) with ``sum w f(u) ~ int_0^inf f(u) P_u^cont du``.
+
+        * Gaussians with ``u1_k >= 8 h_k`` (their mirror image carries < 1e-15): 10-point
+          Gauss-Hermite nodes each.  Exact to ~1e-16 for any ``f`` smooth on the scale of ``u1_k``.
+        * The others: one logarithmic grid from ``1e-4`` of the narrowest to 12 widths beyond the
+          farthest, at least 60 points per decade and 4 per Gaussian width in ``ln u``,
+          trapezoidal in ``ln u``, each Gaussian renormalised to integrate to ``Delta A_k``.
+          Accurate for any ``f`` smooth on the scale of 1/60 decade (e.g. the Maxwell stress with
+          any ``h0``).
+        """
+        narrow = self.centres >= _NARROW_RATIO * self.widths
+        nodes, weights = [], []
+        if np.any(narrow):
+            x, w = _HERMITE_NODES
+            nodes.append((self.centres[narrow, None] + np.sqrt(2.0) * self.widths[narrow, None] * x).ravel())
+            weights.append((self.weights[narrow, None] * w / np.sqrt(np.pi)).ravel())
+        if not np.all(narrow):
+            centres, widths, mass = self.centres[~narrow], self.widths[~narrow], self.weights[~narrow]
+            lo = 1e-4 * float(np.min(widths))
+            hi = float(np.max(centres + _WIDTH_REACH * widths))
+            step = min(np.log(10.0) / _PDF_POINTS_PER_DECADE, 0.25 * float(np.min(widths / (centres + widths))))
+            log_u = np.linspace(np.log(lo), np.log(hi), max(int(np.ceil(np.log(hi / lo) / step)) + 1, 2))
+            u = np.exp(log_u)
+            base = u * (log_u[1] - log_u[0])
+            base[0] = 0.5 * base[0] + lo  # first half-interval plus [0, lo] (density flat there)
+            base[-1] *= 0.5
+            kernel = (np.exp(-0.5 * ((u[:, None] - centres) / widths) ** 2)
+                      + np.exp(-0.5 * ((u[:, None] + centres) / widths) ** 2)) * base[:, None]
+            nodes.append(u)
+            weights.append(kernel @ (mass / np.sum(kernel, axis=0)))
+        if not nodes:  # full contact: no area out of contact
+            return np.zeros(0), np.zeros(0)
+        return np.concatenate(nodes), np.concatenate(weights)
+
+
+class _SeparationTerms(NamedTuple):
+    """The upper-triangular terms of all separation rows, flattened (p-independent)."""
+
+    rows: np.ndarray         # row (sub-problem) index of each term
+    log_t: np.ndarray        # ln t of the term's node or midpoint (t in Pa)
+    coefficient: np.ndarray  # quadrature weight in t (Pa) times m (m/Pa): metres per unit of I
+    row_zero: np.ndarray     # mask of the terms of row 0
+
+
+@dataclass(frozen=True, eq=False)
+class SeparationGrid:
+    """q-grid quantities of the separation integrals, built once (reference sheet 2.1-2.2).
+
+    Use :meth:`build`.  Row ``k`` of the internal matrices is the sub-problem of magnification
+    ``zeta_k = q_k / q0``: roughness with ``q > q_k`` only, lower limits ``q0 -> q_k`` in the outer
+    integral and in ``s`` (Almqvist et al. 2011), ``t = sqrt(G(q) - G(q_k))``.
+
+    Quadrature in ``t`` per q interval: the 3-point rule exact for quadratics through the two
+    nodes and the interval's (geometric) q midpoint, fourth order, which resolves the rapid change
+    of ``m`` where a layered solid's ``E_eff`` switches from substrate to coating.  The first
+    interval of each row, where ``I(p / 2t)`` rises from 0, is integrated exactly in ``t``
+    (:meth:`SeparationKernel.head_integral`) with ``m`` at the midpoint.
+
+    Attributes
+    ----------
+    q : numpy.ndarray
+        Nodes in 1/m (``q[0] = q0``, ``q[-1] = q1``).
+    variance : numpy.ndarray
+        Uncorrected ``G(q_k)`` in Pa^2.
+    weight : numpy.ndarray
+        ``m_k = 4 / (pi q_k E_eff(q_k))`` in m/Pa.
+    midpoint_variance, midpoint_weight : numpy.ndarray
+        ``G`` and ``m`` at the interval midpoints ``sqrt(q_k q_k+1)``.
+    roughness_variance : numpy.ndarray
+        ``h_rms^2(zeta_k) = 2 pi int_{q_k}^{q1} q C dq`` in m^2.
+    kernel : SeparationKernel
+        The inner integral ``I``.
+    """
+
+    q: np.ndarray
+    variance: np.ndarray
+    weight: np.ndarray
+    midpoint_variance: np.ndarray
+    midpoint_weight: np.ndarray
+    roughness_variance: np.ndarray
+    kernel: SeparationKernel
+    _terms: tuple = field(init=False, repr=False)
+    _first_t: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        n = self.q.size
+        t = np.sqrt(np.maximum(self.variance[None, :] - self.variance[:, None], 0.0))
+        t_mid = np.sqrt(np.maximum(self.midpoint_variance[None, :] - self.variance[:, None], 0.0))
+        left, middle, right = _three_point_rule(t[:, :-1], t_mid, t[:, 1:])
+        # Row k sums the intervals j = k+1 .. n-2 (interval k is the head): node j gets the left
+        # weight of interval j and the right weight of interval j-1, midpoint j the middle weight.
+        node_weight = np.zeros((n, n))
+        node_weight[:, :-1] += left
+        node_weight[:, 1:] += right
+        node_weight[np.arange(n - 1), np.arange(1, n)] -= right[np.arange(n - 1), np.arange(n - 1)]
+        node_rows, node_cols = np.triu_indices(n, k=1)
+        mid_rows, mid_cols = np.triu_indices(n, k=1, m=n - 1)
+        with np.errstate(divide="ignore"):
+            terms = _SeparationTerms(
+                rows=np.concatenate((node_rows, mid_rows)),
+                log_t=np.log(np.concatenate((t[node_rows, node_cols], t_mid[mid_rows, mid_cols]))),
+                coefficient=np.concatenate((node_weight[node_rows, node_cols] * self.weight[node_cols],
+                                            middle[mid_rows, mid_cols] * self.midpoint_weight[mid_cols])),
+                row_zero=np.concatenate((node_rows, mid_rows)) == 0)
+        object.__setattr__(self, "_terms", terms)
+        object.__setattr__(self, "_first_t", np.diagonal(t[:, 1:]).copy())  # t(q_k+1) of row k
+
+    @classmethod
+    def build(cls, q, variance, effective_modulus, roughness_variance, gamma: float) -> "SeparationGrid":
+        """Tabulate the grid from values on the nodes *and* interval midpoints.
+
+        Parameters
+        ----------
+        q : array_like
+            ``2 n - 1`` increasing wavevectors in 1/m: the nodes at even indices, the (geometric)
+            interval midpoints at odd indices.
+        variance : array_like
+            ``G(q)`` in Pa^2 at every ``q``, ``G(q[0]) = 0`` (:func:`persson.contact.stress_variance`).
+        effective_modulus : array_like
+            ``E_eff(q)`` in Pa at every ``q``.
+        roughness_variance : array_like
+            ``h_rms^2`` of the roughness above each *node*, in m^2 (``n`` values).
+        gamma : float
+            Separation-formula ``gamma`` (dimensionless).
+        """
+        q = np.asarray(q, dtype=float)
+        if q.ndim != 1 or q.size < 3 or q.size % 2 == 0:
+            raise ValueError(f"q must hold 2n-1 >= 3 wavevectors (nodes and midpoints), got {q.size}")
+        variance = np.asarray(variance, dtype=float)
+        weight = 4.0 / (np.pi * q * np.asarray(effective_modulus, dtype=float))
+        return cls(q=q[::2], variance=variance[::2], weight=weight[::2], midpoint_variance=variance[1::2],
+                   midpoint_weight=weight[1::2], roughness_variance=np.asarray(roughness_variance, dtype=float),
+                   kernel=SeparationKernel(gamma))
+
+    def _rows(self, rows, pressures):
+        """``u`` of the sub-problems ``rows`` (all rows, or row 0 alone) at ``pressures`` (m)."""
+        pressures = np.asarray(pressures, dtype=float)
+        terms = self._terms
+        if rows.size == 1:
+            select = terms.row_zero
+            log_x = np.log(0.5 * pressures[0]) - terms.log_t[select]
+            result = np.array([np.sum(terms.coefficient[select] * self.kernel.of_log(log_x))])
+        else:
+            log_x = np.log(0.5 * pressures)[terms.rows] - terms.log_t
+            result = np.bincount(terms.rows, terms.coefficient * self.kernel.of_log(log_x), minlength=rows.size)
+        has_interval = rows < self.q.size - 1
+        k = rows[has_interval]
+        result[has_interval] += self.midpoint_weight[k] * self.kernel.head_integral(pressures[has_interval],
+                                                                                    self._first_t[k])
+        return np.sqrt(np.pi) * result
+
+    def mean_separation(self, pressure: float) -> float:
+        """Mean interfacial separation ``u(p)`` in m for the whole spectrum (sheet 2.1).
+
+        Parameters
+        ----------
+        pressure : float
+            Nominal (or effective) pressure in Pa, > 0.
+        """
+        require_positive("pressure", pressure, "Pa")
+        return float(self._rows(np.zeros(1, dtype=int), [pressure])[0])
+
+    def subproblem_separations(self, pressures) -> np.ndarray:
+        """``u_k``: the mean separation of sub-problem ``k`` at pressure ``pressures[k]`` (m).
+
+        Parameters
+        ----------
+        pressures : array_like
+            One pressure per node in Pa (> 0), usually ``p0 A0 / A(zeta_k)``; the last node has no
+            roughness left and gives 0.
+        """
+        return self._rows(np.arange(self.q.size), pressures)
+
+    def asymptote(self) -> SeparationAsymptote:
+        """The large-separation asymptote ``u0 ln(p_ref / p)`` of :meth:`mean_separation`.
+
+        From ``I(x) = -gamma ln x + c`` (x -> 0) with ``x = p / 2t``: ``u0 = sqrt(pi) gamma int m dt``
+        and ``ln p_ref = c / gamma + int m ln(2t) dt / int m dt``, with the same quadrature as
+        :meth:`mean_separation` (``ln 2t`` integrated exactly on the first interval).
+        """
+        terms = self._terms
+        coefficient, log_2t = terms.coefficient[terms.row_zero], np.log(2.0) + terms.log_t[terms.row_zero]
+        t1, m1 = self._first_t[0], self.midpoint_weight[0]
+        weight_pieces = np.append(coefficient, m1 * t1)
+        log_pieces = np.append(coefficient * log_2t, m1 * t1 * (np.log(2.0 * t1) - 1.0))  # head: m int_0^t1 ln 2t
+        weight_integral = float(np.sum(weight_pieces))
+        log_integral = float(np.sum(log_pieces))
+        gamma = self.kernel.gamma
+        return SeparationAsymptote(decay_length=np.sqrt(np.pi) * gamma * weight_integral,
+                                   reference_pressure=float(np.exp(self.kernel.small_x_constant / gamma
+                                                                   + log_integral / weight_integral)))
+
+    def distribution(self, areas, pressure: float) -> SeparationDistribution:
+        """``P_u`` for the relative areas ``A(zeta_k)`` at every node and pressure ``p0`` (sheet 2.2).
+
+        Discrete recipe: ``Delta A_k = A_k - A_k+1``, ``u1_k = (u_k A_k - u_k+1 A_k+1) / Delta A_k``,
+        ``h_k^2`` the mean of ``h_rms^2`` at both ends; ``u_k`` is sub-problem ``k`` at pressure
+        ``p0 / A_k``.  Intervals over which ``A`` drops by less than 1e-5 relative are merged
+        (see :func:`_block_ends`).
+        Then ``sum Delta A_k + A(zeta1) = A(q0) = 1`` and ``int u P_u du = u(p0)`` up to the
+        folded-normal correction.
+
+        Parameters
+        ----------
+        areas : array_like
+            ``A(zeta_k)/A0`` at every node, non-increasing, ``areas[0] = 1``.
+        pressure : float
+            Nominal (or effective) pressure in Pa, > 0.
+        """
+        require_positive("pressure", pressure, "Pa")
+        areas = np.asarray(areas, dtype=float)
+        in_contact = areas > 0
+        sub_pressures = pressure / np.where(in_contact, areas, 1.0)
+        separations = np.where(in_contact, self.subproblem_separations(sub_pressures), 0.0)
+        separations[-1] = 0.0
+        ends = _block_ends(areas)
+        starts = np.concatenate(([0], ends[:-1]))
+        moment = separations * areas
+        weights = areas[starts] - areas[ends]
+        keep = weights > 0
+        starts, ends, weights = starts[keep], ends[keep], weights[keep]
+        centres = np.maximum(moment[starts] - moment[ends], 0.0) / weights
+        widths = np.sqrt(0.5 * (self.roughness_variance[starts] + self.roughness_variance[ends]))
+        return SeparationDistribution(delta_weight=float(areas[-1]), weights=weights,
+                                      centres=centres, widths=widths)
+
+
+def _block_ends(areas: np.ndarray) -> np.ndarray:
+    """End nodes of the blocks of q intervals over which ``ln A`` falls by at least ``_BLOCK_LOG_DROP``.
+
+    Where almost no area leaves contact (``A`` near 1, ``Delta A_k ~ 1e-12``) the numerator
+    ``u_k A_k - u_k+1 A_k+1`` is at the level of the quadrature error of ``u_k`` (~1e-8 relative)
+    and ``u1_k`` would be noise; consecutive intervals are therefore merged until the relative
+    area drop exceeds ``1e-5``.  Merging telescopes, so the normalisation and the mean are kept.
+    """
+    with np.errstate(divide="ignore"):
+        level = np.floor(-np.log(np.maximum(areas[1:], np.finfo(float).tiny)) / _BLOCK_LOG_DROP)
+    changes = np.flatnonzero(np.diff(level) != 0) + 1  # interval indices where a new block starts
+    return np.concatenate((changes, [areas.size - 1]))
+
+
+def _three_point_rule(a, m, b):
+    """Weights of the quadratic through ``(a, m, b)`` integrated over ``[a, b]`` (elementwise arrays).
+
+    With ``h = b - a`` and ``mu = m - a``: ``w_a = h/2 - h^2/(6 mu)``, ``w_m = h^3 / (6 mu (h - mu))``,
+    ``w_b = (h^2/3 - mu h/2) / (h - mu)`` (Simpson's rule at ``mu = h/2``).  Degenerate intervals
+    (``h = 0``, e.g. where ``C = 0``) get zero weights; where ``m`` is not well inside
+    ``(a, b)`` the trapezoid is used.
+    """
+    h = b - a
+    mu = m - a
+    regular = (mu > 1e-3 * h) & (mu < (1 - 1e-3) * h)
+    mu = np.where(regular, mu, 0.5)
+    h_reg = np.where(regular, h, 1.0)
+    left = np.where(regular, h_reg / 2 - h_reg**2 / (6 * mu), h / 2)
+    middle = np.where(regular, h_reg**3 / (6 * mu * (h_reg - mu)), 0.0)
+    right = np.where(regular, (h_reg**2 / 3 - mu * h_reg / 2) / (h_reg - mu), h / 2)
+    return tuple(np.where(h > 0, w, 0.0) for w in (left, middle, right))
