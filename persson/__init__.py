@@ -1,14 +1,25 @@
 """persson: Persson's mean-field contact mechanics for a finger on a touchscreen.
 
-Public names are re-exported here; see the README for a runnable example.
+Roughness spectra, layered elastic solids, the electroadhesion law and the mean-field theory
+built on them.  Public names are re-exported here; see the README for a runnable example.
 """
-from importlib.metadata import PackageNotFoundError, version as _version
+from importlib.metadata import PackageNotFoundError as _PackageNotFoundError
+from importlib.metadata import version as _version
 
 try:
     __version__ = _version("fingercontact")
-except PackageNotFoundError:  # running from a source tree without installation
+except _PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
+from . import presets
+from .contact import (
+    CORRECTIONS,
+    DEFAULT_CORRECTION,
+    DEFAULT_GAMMA,
+    contact_areas,
+    pressure_distribution,
+    stress_variance,
+)
 from .electro import (
     VACUUM_PERMITTIVITY,
     DielectricLayer,
@@ -17,6 +28,9 @@ from .electro import (
     crossover_frequency,
     electrical_thickness,
 )
+from .meanfield import MeanField, MeanFieldSolution, SelfConsistencyError
+from .separation import SeparationAsymptote, SeparationDistribution
+from .solids import HalfSpace, Layer, LayeredSolid
 from .spectrum import (
     SelfAffinePSD,
     TabulatedPSD,
@@ -24,8 +38,13 @@ from .spectrum import (
     psd_from_heights,
     to_surface_topography,
 )
-from .solids import HalfSpace, Layer, LayeredSolid
-from . import presets
-from .contact import CORRECTIONS, DEFAULT_CORRECTION, DEFAULT_GAMMA, contact_areas, pressure_distribution, stress_variance
-from .separation import SeparationAsymptote, SeparationDistribution
-from .meanfield import MeanField, MeanFieldSolution, SelfConsistencyError
+
+__all__ = [
+    "CORRECTIONS", "DEFAULT_CORRECTION", "DEFAULT_GAMMA", "VACUUM_PERMITTIVITY",
+    "DielectricLayer", "Electroadhesion", "HalfSpace", "InstantaneousElectroadhesion", "Layer",
+    "LayeredSolid", "MeanField", "MeanFieldSolution", "SelfAffinePSD", "SelfConsistencyError",
+    "SeparationAsymptote", "SeparationDistribution", "TabulatedPSD", "contact_areas",
+    "crossover_frequency", "electrical_thickness", "from_surface_topography", "presets",
+    "pressure_distribution", "psd_from_heights", "stress_variance", "to_surface_topography",
+    "__version__",
+]
