@@ -214,9 +214,7 @@ class SeparationDistribution:
     @property
     def mean(self) -> float:
         """``int u P_u du`` in m, exact for the folded Gaussians."""
-        ratio = self.centres / (np.sqrt(2.0) * self.widths)
-        folded = self.centres * erf(ratio) + self.widths * np.sqrt(2.0 / np.pi) * np.exp(-ratio**2)
-        return float(np.sum(self.weights * folded))
+        return float(np.sum(self.weights * _folded_normal_mean(self.centres, self.widths)))
 
     def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
         """Nodes (m) and weights (dimensionless) with ``sum w f(u) ~ int_0^inf f(u) P_u^cont du``.
@@ -418,8 +416,8 @@ class SeparationGrid:
         ``h_k^2`` the mean of ``h_rms^2`` at both ends; ``u_k`` is sub-problem ``k`` at pressure
         ``p0 / A_k``.  Intervals over which ``A`` drops by less than 1e-5 relative are merged
         (see :func:`_block_ends`).
-        Then ``sum Delta A_k + A(zeta1) = A(q0) = 1`` and ``int u P_u du = u(p0)`` up to the
-        folded-normal correction.
+        Then ``sum Delta A_k + A(zeta1) = A(q0) = 1`` and, with the mean-preserving folded normals
+        of :func:`_mean_preserving_folded_normals`, ``int u P_u du = u(p0)`` exactly.
 
         Parameters
         ----------
@@ -440,10 +438,44 @@ class SeparationGrid:
         weights = areas[starts] - areas[ends]
         keep = weights > 0
         starts, ends, weights = starts[keep], ends[keep], weights[keep]
-        centres = np.maximum(moment[starts] - moment[ends], 0.0) / weights
+        mean_gaps = np.maximum(moment[starts] - moment[ends], 0.0) / weights
         widths = np.sqrt(0.5 * (self.roughness_variance[starts] + self.roughness_variance[ends]))
+        centres, widths = _mean_preserving_folded_normals(mean_gaps, widths)
         return SeparationDistribution(delta_weight=float(areas[-1]), weights=weights,
                                       centres=centres, widths=widths)
+
+
+def _folded_normal_mean(centre, width):
+    """Mean in m of a normal density (centre, width in m) folded onto ``u >= 0``."""
+    ratio = centre / (np.sqrt(2.0) * width)
+    return centre * erf(ratio) + width * np.sqrt(2.0 / np.pi) * np.exp(-ratio**2)
+
+
+def _mean_preserving_folded_normals(mean_gaps, widths, iterations: int = 60):
+    """Centres and widths (m) of folded normals whose means equal ``mean_gaps`` exactly.
+
+    Almqvist et al. (2011) place the Gaussian of the area that leaves contact in interval k at
+    its mean gap ``u1_k`` and mirror it at ``u = 0`` to keep all weight on ``u >= 0``; the mirror
+    shifts the mean of that piece above ``u1_k`` (by 0.4 % of ``u(p)`` at the calibrated finger
+    spectrum at 100 V, 3.6 % at 1 MPa), so ``int u P_u du`` no longer equals ``u(p)``.  Here the
+    centre is moved instead so that each folded piece has mean ``u1_k`` (the folded mean is
+    convex and increasing in the centre, so Newton's method from ``centre = u1_k`` converges
+    monotonically).  Where even a centre at 0 gives too large a mean
+    (``u1_k < h_k sqrt(2/pi)``, rim pieces with little resolved gap), the piece is a half-normal
+    of width ``u1_k sqrt(pi/2)``.  Both keep ``int u P_u du = u(p)`` exact.
+    """
+    half_normal = mean_gaps < widths * np.sqrt(2.0 / np.pi)
+    centres = np.where(half_normal, 0.0, mean_gaps)
+    shifted = ~half_normal
+    for _ in range(iterations):
+        excess = _folded_normal_mean(centres[shifted], widths[shifted]) - mean_gaps[shifted]
+        slope = erf(centres[shifted] / (np.sqrt(2.0) * widths[shifted]))
+        step = np.where(slope > 0, excess / np.where(slope > 0, slope, 1.0), 0.0)
+        centres[shifted] = np.maximum(centres[shifted] - step, 0.0)
+        if np.all(np.abs(excess) <= 1e-14 * np.maximum(mean_gaps[shifted], 1e-300)):
+            break
+    widths = np.where(half_normal & (mean_gaps > 0), mean_gaps * np.sqrt(np.pi / 2.0), widths)
+    return centres, widths
 
 
 def _block_ends(areas: np.ndarray) -> np.ndarray:
