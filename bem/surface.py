@@ -1,0 +1,321 @@
+"""Periodic height maps for the boundary-element solvers, and generators for them.
+
+Convention (SI eq. A1 and Fig. S1D, reference sheet section 0): a :class:`Surface` holds the
+roughness ``h(x)`` of the *equivalent elastic solid* pressed against a rigid, ideally flat
+counter-surface (the glass).  Heights are in m and ``h > 0`` points toward the glass, so the
+highest points touch first.  The map is periodic: node ``(i, j)`` sits at
+``x = (i * spacing[0], j * spacing[1])`` and the cell repeats with period ``size``.
+
+Fourier convention (reference sheet section 0): ``h(x) = sum_q h_q exp(i q.x)`` over the
+wavevectors ``q = 2 pi (k_x / L_x, k_y / L_y)`` of the cell.  For an isotropic random surface
+``<|h_q|^2> = C(|q|) (2 pi)^2 / (L_x L_y)`` with ``C`` the Persson PSD (m^4), so that
+``<h^2> = sum_q <|h_q|^2>`` approximates ``int d^2q C(q)``.  With numpy's unnormalised FFT the
+discrete coefficient is ``h_q = FFT(h)[k] / N`` (``N`` the number of nodes).
+"""
+from __future__ import annotations
+
+import dataclasses
+import numbers
+import warnings
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping
+
+import numpy as np
+from scipy import fft
+
+from persson._validation import as_rng, require_positive
+
+__all__ = ["Surface", "random_surface", "sinusoid", "sphere", "wavevector_magnitudes"]
+
+
+def _as_cell_size(size, ndim: int) -> tuple[float, ...]:
+    """Return ``size`` as one positive length (m) per array axis."""
+    lengths = np.atleast_1d(np.asarray(size, dtype=float))
+    if lengths.ndim != 1 or lengths.size not in (1, ndim):
+        raise ValueError(f"size must be one length or {ndim} lengths (one per axis) in m, got {size!r}")
+    if not np.all(np.isfinite(lengths)) or not np.all(lengths > 0):
+        raise ValueError(f"size must be finite and > 0 m, got {size!r}")
+    if lengths.size == 1:
+        lengths = np.repeat(lengths, ndim)
+    return tuple(float(v) for v in lengths)
+
+
+def _as_grid_shape(n) -> tuple[int, int]:
+    """Return the number of nodes per axis from an int (square grid) or a pair of ints."""
+    values = (n, n) if isinstance(n, numbers.Integral) else tuple(np.atleast_1d(n).tolist())
+    if len(values) != 2 or not all(isinstance(v, numbers.Integral) and not isinstance(v, bool) for v in values):
+        raise ValueError(f"n must be an int or a pair of ints (nodes per axis), got {n!r}")
+    if min(values) < 2:
+        raise ValueError(f"n must be >= 2 nodes along every axis, got {n!r}")
+    return int(values[0]), int(values[1])
+
+
+def wavevector_magnitudes(shape: tuple[int, int], size: tuple[float, float]) -> np.ndarray:
+    """``|q|`` (1/m) on the half-spectrum grid of ``scipy.fft.rfft2`` for a periodic cell.
+
+    Parameters
+    ----------
+    shape : (int, int)
+        Nodes per axis.
+    size : (float, float)
+        Cell lengths in m along each axis.
+
+    Returns
+    -------
+    numpy.ndarray
+        Array of shape ``(shape[0], shape[1] // 2 + 1)``; the entry ``[0, 0]`` is the mean mode, 0.
+    """
+    qx = 2.0 * np.pi * fft.fftfreq(shape[0], d=size[0] / shape[0])
+    qy = 2.0 * np.pi * fft.rfftfreq(shape[1], d=size[1] / shape[1])
+    return np.hypot(qx[:, None], qy[None, :])
+
+
+@dataclass(frozen=True, eq=False)
+class Surface:
+    """A periodic height map on a regular grid (the roughness of the equivalent elastic solid).
+
+    Parameters
+    ----------
+    heights : array_like, shape (nx, ny)
+        Heights in m, ``h > 0`` toward the rigid flat; any finite 2-D array with at least two
+        nodes per axis (a synthetic or a measured map).  Stored as a read-only float64 copy; the
+        mean is kept as given.
+    size : float or (float, float)
+        Cell length in m: one value for a square cell, or ``size[i]`` along array axis ``i``.
+        Stored as a tuple with one length per axis.
+    metadata : mapping, optional
+        Provenance (generator name, seed, spectrum parameters, ...).  Stored as a read-only copy.
+    """
+
+    heights: np.ndarray
+    size: tuple[float, float]
+    metadata: Mapping | None = None
+
+    def __post_init__(self):
+        heights = np.array(self.heights, dtype=float)  # always a copy
+        if heights.ndim != 2:
+            raise ValueError(f"heights must be a 2-D array (m), got {heights.ndim} dimension(s)")
+        if min(heights.shape) < 2:
+            raise ValueError(f"heights must have >= 2 nodes along every axis, got shape {heights.shape}")
+        if not np.all(np.isfinite(heights)):
+            raise ValueError("heights must be finite everywhere (no NaN or inf)")
+        heights.flags.writeable = False
+        object.__setattr__(self, "heights", heights)
+        object.__setattr__(self, "size", _as_cell_size(self.size, 2))
+        metadata = {} if self.metadata is None else dict(self.metadata)
+        object.__setattr__(self, "metadata", MappingProxyType(metadata))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Nodes per axis."""
+        return self.heights.shape
+
+    @property
+    def spacing(self) -> tuple[float, float]:
+        """Grid spacing in m along each axis."""
+        return tuple(length / n for length, n in zip(self.size, self.shape))
+
+    @property
+    def nominal_area(self) -> float:
+        """Nominal (projected) cell area in m^2."""
+        return float(np.prod(self.size))
+
+    def rms_height(self) -> float:
+        """Root-mean-square height about the mean, in m (equals the spectral sum over q != 0)."""
+        return float(np.std(self.heights))
+
+    def rms_slope(self) -> float:
+        """Root-mean-square slope ``sqrt(<|grad h|^2>)`` (dimensionless), computed spectrally.
+
+        Uses Parseval, ``<|grad h|^2> = sum_q |q|^2 |h_q|^2`` over the FFT wavevectors, the same
+        lattice sum that relates ``C(q)`` to the slope (``2 pi int q^3 C dq``).  This is the rms
+        slope of the periodic trigonometric interpolant, except that on an even grid the Nyquist
+        modes count with their full weight at ``|q| = pi / spacing`` (the interpolant has half).
+        """
+        spectrum = fft.rfft2(self.heights, workers=-1) / self.heights.size
+        weights = np.full(spectrum.shape[1], 2.0)  # the rfft half counts each +-q pair once
+        weights[0] = 1.0
+        if self.shape[1] % 2 == 0:
+            weights[-1] = 1.0
+        q2 = wavevector_magnitudes(self.shape, self.size) ** 2
+        return float(np.sqrt(np.sum(weights[None, :] * q2 * np.abs(spectrum) ** 2)))
+
+
+def _psd_parameters(psd) -> dict:
+    """Provenance of a spectrum object: its dataclass fields if it is one, else its repr."""
+    parameters = {"psd_type": type(psd).__name__}
+    if dataclasses.is_dataclass(psd):
+        for item in dataclasses.fields(psd):
+            value = getattr(psd, item.name)
+            if isinstance(value, (numbers.Number, str, bool, type(None))):
+                parameters[item.name] = value
+    else:
+        parameters["psd_repr"] = repr(psd)
+    return parameters
+
+
+def random_surface(psd, n, size, rng, random_amplitudes: bool = False) -> Surface:
+    """A periodic random surface whose power spectrum is a given Persson PSD.
+
+    Fourier synthesis: the discrete coefficient of each wavevector ``q != 0`` of the cell has
+    modulus ``sqrt(C(|q|) (2 pi)^2 / (L_x L_y))`` and a uniformly random phase; Hermitian symmetry
+    (a real surface) is built in by taking the phases from the real FFT of white noise, so the
+    self-conjugate modes (Nyquist lines) get a random sign.  The mean mode is 0.  Then
+    ``<|h_q|^2> = C(|q|) (2 pi)^2 / (L_x L_y)`` exactly (reference sheet section 0), and
+    ``persson.spectrum.psd_from_heights`` recovers ``C``.  Heights follow from ``irfft2`` of the
+    coefficients times the node count ``N``.
+
+    Parameters
+    ----------
+    psd : callable
+        Persson PSD ``C(q)`` in m^4 of ``q`` in 1/m, vectorised (e.g.
+        ``persson.spectrum.SelfAffinePSD``).  If it has ``q_min`` and ``q_max`` attributes (1/m),
+        they are checked against the grid (see Warns).
+    n : int or (int, int)
+        Nodes per axis (an int for a square grid), each >= 2.
+    size : float or (float, float)
+        Cell length(s) in m.
+    rng : int or numpy.random.Generator
+        Seed or generator (``persson._validation.as_rng``); the same seed gives the same surface.
+    random_amplitudes : bool
+        False (default): fixed moduli and random phases, the usual choice for contact ensembles
+        (Persson; the surface is Gaussian by the central limit theorem).  True: complex Gaussian
+        coefficients (Rayleigh moduli), an exactly Gaussian random field with the same mean PSD.
+
+    Returns
+    -------
+    Surface
+        Metadata: ``generator``, ``seed`` (the int, or None for a Generator), ``random_amplitudes``
+        and the spectrum parameters.
+
+    Warns
+    -----
+    UserWarning
+        If ``psd.q_max`` exceeds the grid's Nyquist wavevector ``pi / max(spacing)`` (the
+        spectrum beyond it is dropped), or if the cell is shorter than ``2 pi / psd.q_min`` (the
+        long wavelengths below ``2 pi / L`` are dropped).
+    """
+    shape = _as_grid_shape(n)
+    lengths = _as_cell_size(size, 2)
+    seed = int(rng) if isinstance(rng, numbers.Integral) else None
+    generator = as_rng(rng)
+    _warn_if_grid_misses_spectrum(psd, shape, lengths)
+
+    q = wavevector_magnitudes(shape, lengths)
+    psd_values = np.zeros_like(q)
+    nonzero = q > 0
+    psd_values[nonzero] = np.asarray(psd(q[nonzero]), dtype=float)
+    if not np.all(np.isfinite(psd_values)) or np.any(psd_values < 0):
+        raise ValueError("psd must return finite values >= 0 m^4 on the grid wavevectors")
+    modulus = np.sqrt(psd_values * (2.0 * np.pi) ** 2 / (lengths[0] * lengths[1]))
+
+    noise = fft.rfft2(generator.standard_normal(shape), workers=-1)
+    if random_amplitudes:
+        factor = noise / np.sqrt(shape[0] * shape[1])  # <|noise_k|^2> = N
+    else:
+        factor = np.exp(1j * np.angle(noise))
+    coefficients = modulus * factor * (shape[0] * shape[1])
+    heights = fft.irfft2(coefficients, s=shape, workers=-1)
+    metadata = {"generator": "random_surface", "seed": seed, "random_amplitudes": bool(random_amplitudes)}
+    metadata.update(_psd_parameters(psd))
+    return Surface(heights, lengths, metadata)
+
+
+def _warn_if_grid_misses_spectrum(psd, shape: tuple[int, int], lengths: tuple[float, float]) -> None:
+    spacing = max(length / nodes for length, nodes in zip(lengths, shape))
+    nyquist = np.pi / spacing
+    q_max = getattr(psd, "q_max", None)
+    if q_max is not None and q_max > nyquist * (1.0 + 1e-12):
+        warnings.warn(
+            f"grid too coarse for the spectrum: psd.q_max = {q_max:.4g} 1/m exceeds the Nyquist "
+            f"wavevector pi/spacing = {nyquist:.4g} 1/m; the spectrum beyond it is dropped",
+            UserWarning, stacklevel=3)
+    q_min = getattr(psd, "q_min", None)
+    if q_min is not None and min(lengths) < 2.0 * np.pi / q_min * (1.0 - 1e-12):
+        warnings.warn(
+            f"cell too small for the spectrum: cell length {min(lengths):.4g} m is shorter than "
+            f"2 pi/psd.q_min = {2.0 * np.pi / q_min:.4g} m; wavelengths longer than the cell are dropped",
+            UserWarning, stacklevel=3)
+
+
+def sinusoid(amplitude: float, wavelength: float, n, size=None) -> Surface:
+    """A 1-D corrugation ``h = amplitude * cos(2 pi x / wavelength)`` along axis 0, uniform along axis 1.
+
+    The crest is at node ``i = 0`` (``x = 0``); this is the Westergaard geometry (reference sheet
+    5.1) with ``amplitude`` the amplitude (half the peak-to-valley height).
+
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude in m (> 0).
+    wavelength : float
+        Wavelength in m (> 0).
+    n : int or (int, int)
+        Nodes per axis (an int for a square grid).
+    size : float or (float, float), optional
+        Cell length(s) in m.  ``size[0]`` must be a whole number of wavelengths.  Default: one
+        wavelength along axis 0 and the same spacing along axis 1 (square mesh).
+
+    Returns
+    -------
+    Surface
+    """
+    require_positive("amplitude", amplitude, "m")
+    require_positive("wavelength", wavelength, "m")
+    shape = _as_grid_shape(n)
+    if size is None:
+        lengths = (float(wavelength), float(wavelength) * shape[1] / shape[0])
+    else:
+        lengths = _as_cell_size(size, 2)
+    periods = lengths[0] / wavelength
+    if round(periods) < 1 or abs(periods - round(periods)) > 1e-9 * max(periods, 1.0):
+        raise ValueError(
+            f"size[0] must be a whole number (>= 1) of wavelengths for a periodic cell, got "
+            f"size[0]/wavelength = {periods!r}")
+    x = np.arange(shape[0]) * (lengths[0] / shape[0])
+    profile = amplitude * np.cos(2.0 * np.pi * x / wavelength)
+    heights = np.repeat(profile[:, None], shape[1], axis=1)
+    metadata = {"generator": "sinusoid", "amplitude": float(amplitude), "wavelength": float(wavelength)}
+    return Surface(heights, lengths, metadata)
+
+
+def sphere(radius: float, n, size, profile: str = "paraboloid") -> Surface:
+    """A spherical asperity in a periodic cell: a rigid ball on a flat elastic solid, mapped.
+
+    In the equivalent system (SI Fig. S1D) the gap between a rigid ball and a flat solid is
+    carried by the solid's "roughness" ``h``: the apex ``h = 0`` is at the centre node
+    ``(nx // 2, ny // 2)`` (the exact cell centre on even grids) and ``h`` falls off with the
+    in-plane distance ``r`` from it (``r`` is measured within the cell, no periodic wrapping;
+    keep the contact far from the cell edge, where the periodic images sit).
+
+    Parameters
+    ----------
+    radius : float
+        Ball radius ``R`` in m (> 0).
+    n : int or (int, int)
+        Nodes per axis (an int for a square grid).
+    size : float or (float, float)
+        Cell length(s) in m.
+    profile : {"paraboloid", "cap"}
+        ``"paraboloid"`` (default): ``h = -r^2 / (2 R)``, the shape for which Hertz theory is exact
+        (use it for the Hertz and coated-sphere checks).  ``"cap"``: the exact sphere
+        ``h = sqrt(R^2 - r^2) - R`` for ``r < R`` and ``-R`` beyond.
+
+    Returns
+    -------
+    Surface
+    """
+    require_positive("radius", radius, "m")
+    if profile not in ("paraboloid", "cap"):
+        raise ValueError(f"profile must be 'paraboloid' or 'cap', got {profile!r}")
+    shape = _as_grid_shape(n)
+    lengths = _as_cell_size(size, 2)
+    axes = [(np.arange(nodes) - nodes // 2) * (length / nodes) for nodes, length in zip(shape, lengths)]
+    r2 = axes[0][:, None] ** 2 + axes[1][None, :] ** 2
+    if profile == "paraboloid":
+        heights = -r2 / (2.0 * radius)
+    else:
+        heights = np.sqrt(np.clip(radius**2 - r2, 0.0, None)) - radius
+    metadata = {"generator": "sphere", "radius": float(radius), "profile": profile}
+    return Surface(heights, lengths, metadata)

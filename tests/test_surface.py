@@ -1,0 +1,264 @@
+"""Tests of bem.surface: the Surface container and the surface generators."""
+import warnings
+
+import numpy as np
+import pytest
+
+from bem.surface import Surface, random_surface, sinusoid, sphere, wavevector_magnitudes
+from persson.spectrum import SelfAffinePSD, psd_from_heights
+
+WAVELENGTH0 = 1e-3
+Q0 = 2 * np.pi / WAVELENGTH0
+
+
+def resolved_psd(q_cutoff_factor=16):
+    """Roll-off spectrum with q_min = 2 pi / 1 mm, q_r = 2 q_min, q_1 = 16 q_min."""
+    return SelfAffinePSD(hurst=0.8, q_rolloff=2 * Q0, q_cutoff=q_cutoff_factor * Q0, q_min=Q0, h_rms=1e-6)
+
+
+def mode_spectrum(heights, size):
+    """Per-mode Persson PSD |FFT h|^2 / N^2 * A / (2 pi)^2 on the full FFT grid, and |q|."""
+    nx, ny = heights.shape
+    lx, ly = size
+    spectrum = np.abs(np.fft.fft2(heights)) ** 2 / (nx * ny) ** 2 * lx * ly / (2 * np.pi) ** 2
+    qx = 2 * np.pi * np.fft.fftfreq(nx, d=lx / nx)
+    qy = 2 * np.pi * np.fft.fftfreq(ny, d=ly / ny)
+    return spectrum, np.hypot(qx[:, None], qy[None, :])
+
+
+# --- Surface container --------------------------------------------------------------------------
+
+def test_surface_geometry_of_rectangular_cell():
+    surface = Surface(np.zeros((8, 4)), (2e-3, 1e-3), {"generator": "test"})
+    assert surface.shape == (8, 4)
+    assert surface.size == (2e-3, 1e-3)
+    assert surface.spacing == pytest.approx((2.5e-4, 2.5e-4))
+    assert surface.nominal_area == pytest.approx(2e-6)
+    assert surface.metadata["generator"] == "test"
+
+
+def test_square_size_is_stored_per_axis():
+    surface = Surface(np.zeros((4, 6)), 3e-3)
+    assert surface.size == (3e-3, 3e-3)
+    assert surface.spacing == pytest.approx((7.5e-4, 5e-4))
+
+
+def test_heights_are_a_read_only_float_copy():
+    data = np.arange(12, dtype=int).reshape(3, 4)
+    surface = Surface(data, 1.0)
+    data[0, 0] = 100
+    assert surface.heights[0, 0] == 0
+    assert surface.heights.dtype == np.float64
+    with pytest.raises(ValueError):
+        surface.heights[0, 0] = 1.0
+
+
+def test_metadata_is_read_only_copy():
+    meta = {"seed": 3}
+    surface = Surface(np.zeros((2, 2)), 1.0, meta)
+    meta["seed"] = 4
+    assert surface.metadata["seed"] == 3
+    with pytest.raises(TypeError):
+        surface.metadata["seed"] = 5
+    assert dict(Surface(np.zeros((2, 2)), 1.0).metadata) == {}
+
+
+@pytest.mark.parametrize("heights, size, match", [
+    (np.array([[0.0, np.nan], [0.0, 0.0]]), 1.0, "finite"),
+    (np.array([[0.0, np.inf], [0.0, 0.0]]), 1.0, "finite"),
+    (np.zeros(5), 1.0, "2-D"),
+    (np.zeros((2, 2, 2)), 1.0, "2-D"),
+    (np.zeros((1, 5)), 1.0, ">= 2 nodes"),
+    (np.zeros((4, 4)), 0.0, "size"),
+    (np.zeros((4, 4)), -1.0, "size"),
+    (np.zeros((4, 4)), (1.0, 2.0, 3.0), "size"),
+    (np.zeros((4, 4)), (1.0, np.nan), "size"),
+])
+def test_surface_rejects_bad_input(heights, size, match):
+    with pytest.raises(ValueError, match=match):
+        Surface(heights, size)
+
+
+def test_rms_height_and_slope_of_oblique_wave_on_rectangular_odd_grid():
+    # h = a cos(2 pi (2 x / Lx + 3 y / Ly)): rms a / sqrt 2, rms slope |q| a / sqrt 2
+    lx, ly, nx, ny, a = 2e-3, 3e-3, 16, 15, 1e-6
+    x = np.arange(nx)[:, None] * lx / nx
+    y = np.arange(ny)[None, :] * ly / ny
+    qx, qy = 2 * np.pi * 2 / lx, 2 * np.pi * 3 / ly
+    surface = Surface(a * np.cos(qx * x + qy * y) + 5e-6, (lx, ly))
+    assert surface.rms_height() == pytest.approx(a / np.sqrt(2), rel=1e-12)
+    assert surface.rms_slope() == pytest.approx(np.hypot(qx, qy) * a / np.sqrt(2), rel=1e-12)
+
+
+def test_rms_slope_matches_finite_differences_for_smooth_surface():
+    surface = random_surface(resolved_psd(4), 256, 4 * WAVELENGTH0, rng=5)
+    h, (dx, dy) = surface.heights, surface.spacing
+    # fourth-order central differences on the periodic grid
+    gx = (8 * (np.roll(h, -1, 0) - np.roll(h, 1, 0)) - (np.roll(h, -2, 0) - np.roll(h, 2, 0))) / (12 * dx)
+    gy = (8 * (np.roll(h, -1, 1) - np.roll(h, 1, 1)) - (np.roll(h, -2, 1) - np.roll(h, 2, 1))) / (12 * dy)
+    assert surface.rms_slope() == pytest.approx(np.sqrt(np.mean(gx**2 + gy**2)), rel=1e-3)
+
+
+def test_wavevector_magnitudes_layout():
+    q = wavevector_magnitudes((4, 6), (1.0, 2.0))
+    assert q.shape == (4, 4)
+    assert q[0, 0] == 0
+    assert q[1, 0] == pytest.approx(2 * np.pi)
+    assert q[0, 1] == pytest.approx(np.pi)
+    assert q[3, 0] == pytest.approx(2 * np.pi)  # negative frequency -1
+
+
+# --- random_surface -----------------------------------------------------------------------------
+
+def test_random_surface_is_deterministic_by_seed():
+    psd = resolved_psd()
+    first = random_surface(psd, 32, WAVELENGTH0, rng=42)
+    again = random_surface(psd, 32, WAVELENGTH0, rng=42)
+    other = random_surface(psd, 32, WAVELENGTH0, rng=43)
+    from_generator = random_surface(psd, 32, WAVELENGTH0, rng=np.random.default_rng(42))
+    np.testing.assert_array_equal(first.heights, again.heights)
+    np.testing.assert_array_equal(first.heights, from_generator.heights)
+    assert not np.allclose(first.heights, other.heights)
+    assert first.metadata["seed"] == 42
+    assert from_generator.metadata["seed"] is None
+    assert first.metadata["generator"] == "random_surface"
+    assert first.metadata["hurst"] == 0.8
+    assert first.metadata["q_min"] == pytest.approx(Q0)
+
+
+def test_random_surface_refuses_unseeded_rng():
+    with pytest.raises(ValueError, match="rng"):
+        random_surface(resolved_psd(), 16, WAVELENGTH0, rng=None)
+
+
+@pytest.mark.parametrize("n", [1, (16,), (16, 1), 16.0, (16, 2.5), (16, 16, 16), True])
+def test_random_surface_rejects_bad_grid(n):
+    with pytest.raises(ValueError, match="n must"):
+        random_surface(resolved_psd(), n, WAVELENGTH0, rng=0)
+
+
+def test_random_surface_rejects_negative_psd():
+    with pytest.raises(ValueError, match="psd"):
+        random_surface(lambda q: -np.ones_like(q), 8, 1.0, rng=0)
+
+
+def test_mode_spectrum_equals_input_psd_exactly_for_fixed_amplitudes():
+    # rectangular cell, odd and even axes: every wavevector q != 0 carries C(|q|) exactly
+    psd = resolved_psd()
+    size = (2 * WAVELENGTH0, WAVELENGTH0)
+    surface = random_surface(psd, (64, 33), size, rng=1)
+    spectrum, q = mode_spectrum(surface.heights, size)
+    assert spectrum[0, 0] < 1e-20 * spectrum.max()  # zero mean
+    nonzero = q > 0
+    np.testing.assert_allclose(spectrum[nonzero], psd(q[nonzero]), rtol=1e-10, atol=1e-12 * spectrum.max())
+
+
+def test_random_amplitudes_psd_recovered_within_statistical_error():
+    """Ensemble-averaged psd_from_heights recovers C(q) within the expected scatter.
+
+    Complex Gaussian coefficients: each mode's |h_q|^2 is exponentially distributed, so the mean
+    over M realisations and n_b modes of a bin scatters by 1/sqrt(M n_b).  The bin averages C over
+    a ring of width dq, which for C ~ q^-alpha shifts it by at most alpha (alpha+1)/8 (dq/q)^2.
+    """
+    psd = resolved_psd()
+    size, n, realisations = 2 * WAVELENGTH0, 64, 24
+    tables = [psd_from_heights(random_surface(psd, n, size, rng=seed, random_amplitudes=True).heights, size)
+              for seed in range(realisations)]
+    q = tables[0].q
+    recovered = np.mean([table.C for table in tables], axis=0)
+
+    _, q_modes = mode_spectrum(np.zeros((n, n)), (size, size))
+    dq = 2 * np.pi / size
+    counts = np.bincount(np.rint(q_modes[q_modes > 0] / dq).astype(int))
+    counts = counts[counts > 0]
+    alpha = 2 * (1 + psd.hurst)
+    power_law = (q - dq >= psd.q_rolloff) & (q + dq <= psd.q_max)
+    assert np.count_nonzero(power_law) > 20
+    tolerance = 5 / np.sqrt(realisations * counts) + alpha * (alpha + 1) / 8 * (dq / q) ** 2
+    deviation = np.abs(recovered[power_law] / psd(q[power_law]) - 1)
+    assert np.all(deviation < tolerance[power_law])
+    # the ensemble variance is unbiased: mean h^2 against the lattice sum of C.  The modes +-q
+    # are one complex Gaussian, so the relative scatter of h^2 is sqrt(2 sum c^2) / sum c.
+    variance = np.mean([random_surface(psd, n, size, rng=s, random_amplitudes=True).rms_height() ** 2
+                        for s in range(realisations)])
+    per_mode = psd(q_modes[q_modes > 0])
+    scatter = np.sqrt(2 * np.sum(per_mode**2)) / np.sum(per_mode) / np.sqrt(realisations)
+    assert variance == pytest.approx(np.sum(per_mode) * dq**2, rel=5 * scatter)
+
+
+def test_rms_height_and_slope_match_continuous_spectrum():
+    # cell of four longest wavelengths: the lattice sum approximates int d^2q C within a few %
+    psd = resolved_psd()
+    surface = random_surface(psd, 128, 4 * WAVELENGTH0, rng=7)
+    assert surface.rms_height() ** 2 == pytest.approx(psd.h_rms() ** 2, rel=0.03)
+    assert surface.rms_slope() ** 2 == pytest.approx(psd.rms_slope() ** 2, rel=0.01)
+
+
+def test_random_surface_warns_for_coarse_grid():
+    psd = resolved_psd(q_cutoff_factor=16)
+    with pytest.warns(UserWarning, match="Nyquist"):
+        random_surface(psd, 16, WAVELENGTH0, rng=0)  # pi / spacing = 8 q_min < q_max
+    with pytest.warns(UserWarning, match="cell too small"):
+        random_surface(psd, 64, WAVELENGTH0 / 2, rng=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        random_surface(psd, 32, WAVELENGTH0, rng=0)  # Nyquist exactly at q_max, cell = 2 pi / q_min
+
+
+# --- sinusoid and sphere ------------------------------------------------------------------------
+
+def test_sinusoid_geometry():
+    surface = sinusoid(2e-6, 1e-4, (8, 3))
+    assert surface.size == pytest.approx((1e-4, 1e-4 * 3 / 8))
+    assert surface.spacing[0] == pytest.approx(surface.spacing[1])
+    expected = 2e-6 * np.cos(2 * np.pi * np.arange(8) / 8)
+    for column in surface.heights.T:
+        np.testing.assert_allclose(column, expected, rtol=0, atol=1e-20)
+    assert surface.heights[0, 0] == surface.heights.max()
+    assert surface.metadata["generator"] == "sinusoid"
+
+
+def test_sinusoid_with_several_periods():
+    surface = sinusoid(1.0, 0.25, (16, 2), size=(1.0, 0.5))
+    np.testing.assert_allclose(surface.heights[:, 0], np.cos(2 * np.pi * np.arange(16) / 4), atol=1e-14)
+    assert surface.rms_slope() == pytest.approx(2 * np.pi / 0.25 / np.sqrt(2), rel=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"amplitude": 0.0, "wavelength": 1.0, "n": 8}, "amplitude"),
+    ({"amplitude": 1.0, "wavelength": -1.0, "n": 8}, "wavelength"),
+    ({"amplitude": 1.0, "wavelength": 0.3, "n": 8, "size": 1.0}, "whole number"),
+    ({"amplitude": 1.0, "wavelength": 2.0, "n": 8, "size": 1.0}, "whole number"),
+])
+def test_sinusoid_rejects_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        sinusoid(**kwargs)
+
+
+def test_sphere_paraboloid_geometry():
+    radius, n, size = 1e-3, (16, 12), (4e-4, 3e-4)
+    surface = sphere(radius, n, size)
+    dx, dy = surface.spacing
+    assert surface.heights[8, 6] == 0
+    assert surface.heights.max() == 0
+    assert np.unravel_index(np.argmax(surface.heights), surface.shape) == (8, 6)
+    assert surface.heights[8 + 3, 6 - 2] == pytest.approx(-((3 * dx) ** 2 + (2 * dy) ** 2) / (2 * radius))
+
+
+def test_sphere_cap_is_exact_and_close_to_paraboloid_near_apex():
+    radius = 1.0
+    cap = sphere(radius, 64, 0.2, profile="cap")
+    paraboloid = sphere(radius, 64, 0.2)
+    r2 = ((np.arange(64) - 32) * 0.2 / 64)[:, None] ** 2 + ((np.arange(64) - 32) * 0.2 / 64)[None, :] ** 2
+    np.testing.assert_allclose(cap.heights, np.sqrt(1 - r2) - 1, rtol=1e-12)
+    # sqrt(R^2 - r^2) - R = -r^2/(2R) - r^4/(8R^3) - ...
+    np.testing.assert_allclose(cap.heights - paraboloid.heights, -r2**2 / 8, rtol=0.02, atol=1e-15)
+    big = sphere(1e-3, 8, 4e-3, profile="cap")
+    assert big.heights.min() == pytest.approx(-1e-3)
+
+
+def test_sphere_rejects_bad_input():
+    with pytest.raises(ValueError, match="radius"):
+        sphere(0.0, 8, 1.0)
+    with pytest.raises(ValueError, match="profile"):
+        sphere(1.0, 8, 1.0, profile="cone")
