@@ -155,7 +155,7 @@ def _psd_parameters(psd) -> dict:
     return parameters
 
 
-def random_surface(psd, n, size, rng, random_amplitudes: bool = False) -> Surface:
+def random_surface(psd, n, size, rng, random_amplitudes: bool = False, sampling: str = "point") -> Surface:
     """A periodic random surface whose power spectrum is a given Persson PSD.
 
     Fourier synthesis: the discrete coefficient of each wavevector ``q != 0`` of the cell has
@@ -182,6 +182,16 @@ def random_surface(psd, n, size, rng, random_amplitudes: bool = False) -> Surfac
         False (default): fixed moduli and random phases, the usual choice for contact ensembles
         (Persson; the surface is Gaussian by the central limit theorem).  True: complex Gaussian
         coefficients (Rayleigh moduli), an exactly Gaussian random field with the same mean PSD.
+    sampling : {"point", "cell"}
+        How the spectrum is sampled on the lattice of wavevectors.  "point" (default): ``C`` at
+        each lattice wavevector, so ``psd_from_heights`` recovers ``C`` at the lattice points.
+        "cell": ``C`` averaged over the lattice cell around each wavevector (a
+        ``_CELL_SUBDIVISIONS``-squared midpoint rule), so that the lattice sum of the power equals
+        the continuous integral of ``C`` over the resolved square: the surface then has the
+        spectrum's h_rms and rms slope even when the cell is as small as the longest wavelength
+        (with point sampling and ``L = 2 pi / q_min`` the four lowest modes carry a full
+        annulus each and h_rms comes out about 30% high for a spectrum without roll-off).  Use it
+        when BEM results are compared with the mean-field theory of the same spectrum.
 
     Returns
     -------
@@ -202,10 +212,10 @@ def random_surface(psd, n, size, rng, random_amplitudes: bool = False) -> Surfac
     generator = as_rng(rng)
     _warn_if_grid_misses_spectrum(psd, shape, lengths)
 
-    q = wavevector_magnitudes(shape, lengths)
-    psd_values = np.zeros_like(q)
-    nonzero = q > 0
-    psd_values[nonzero] = np.asarray(psd(q[nonzero]), dtype=float)
+    if sampling not in _SAMPLINGS:
+        raise ValueError(f"sampling must be one of {_SAMPLINGS}, got {sampling!r}")
+    psd_values = (_cell_averaged_psd(psd, shape, lengths) if sampling == "cell"
+                  else _point_sampled_psd(psd, wavevector_magnitudes(shape, lengths)))
     if not np.all(np.isfinite(psd_values)) or np.any(psd_values < 0):
         raise ValueError("psd must return finite values >= 0 m^4 on the grid wavevectors")
     modulus = np.sqrt(psd_values * (2.0 * np.pi) ** 2 / (lengths[0] * lengths[1]))
@@ -217,9 +227,41 @@ def random_surface(psd, n, size, rng, random_amplitudes: bool = False) -> Surfac
         factor = np.exp(1j * np.angle(noise))
     coefficients = modulus * factor * (shape[0] * shape[1])
     heights = fft.irfft2(coefficients, s=shape, workers=-1)
-    metadata = {"generator": "random_surface", "seed": seed, "random_amplitudes": bool(random_amplitudes)}
+    metadata = {"generator": "random_surface", "seed": seed, "random_amplitudes": bool(random_amplitudes),
+                "sampling": sampling}
     metadata.update(_psd_parameters(psd))
     return Surface(heights, lengths, metadata)
+
+
+_SAMPLINGS = ("point", "cell")
+_CELL_SUBDIVISIONS = 6  # midpoint sub-grid per axis for the cell average of C(q)
+
+
+def _point_sampled_psd(psd, q: np.ndarray) -> np.ndarray:
+    """``C(|q|)`` in m^4 on the lattice wavevectors ``q`` (1/m), 0 at ``q = 0``."""
+    values = np.zeros_like(q)
+    nonzero = q > 0
+    values[nonzero] = np.asarray(psd(q[nonzero]), dtype=float)
+    return values
+
+
+def _cell_averaged_psd(psd, shape: tuple[int, int], lengths: tuple[float, float]) -> np.ndarray:
+    """Mean of ``C`` (m^4) over the lattice cell of each rfft wavevector (midpoint rule).
+
+    The cell of the lattice point ``(q_x, q_y)`` is ``[q_x +- dq_x/2] x [q_y +- dq_y/2]`` with
+    ``dq_i = 2 pi / L_i``; the cell of ``q = 0`` is left out (the mean height is zero).
+    """
+    qx = 2.0 * np.pi * np.fft.fftfreq(shape[0], d=lengths[0] / shape[0])
+    qy = 2.0 * np.pi * np.fft.rfftfreq(shape[1], d=lengths[1] / shape[1])
+    dqx, dqy = 2.0 * np.pi / lengths[0], 2.0 * np.pi / lengths[1]
+    offsets = (np.arange(_CELL_SUBDIVISIONS) + 0.5) / _CELL_SUBDIVISIONS - 0.5
+    total = np.zeros((shape[0], qy.size))
+    for ox in offsets:
+        for oy in offsets:
+            total += _point_sampled_psd(psd, np.hypot((qx + ox * dqx)[:, None], (qy + oy * dqy)[None, :]))
+    total /= _CELL_SUBDIVISIONS**2
+    total[0, 0] = 0.0
+    return total
 
 
 def _warn_if_grid_misses_spectrum(psd, shape: tuple[int, int], lengths: tuple[float, float]) -> None:

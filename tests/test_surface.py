@@ -262,3 +262,27 @@ def test_sphere_rejects_bad_input():
         sphere(0.0, 8, 1.0)
     with pytest.raises(ValueError, match="profile"):
         sphere(1.0, 8, 1.0, profile="cone")
+
+
+def test_cell_sampling_gives_the_continuous_moments_in_the_smallest_cell():
+    # A spectrum without roll-off in a cell of one longest wavelength (the SI's L_REV = L0):
+    # point sampling puts a whole annulus of power on the four lowest modes, cell sampling
+    # integrates C over each lattice cell, so the surface carries the spectrum's h_rms and slope.
+    from persson.spectrum import SelfAffinePSD
+    q0 = 2 * np.pi / 100e-6
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=q0, q_cutoff=64 * q0, h_rms=1e-6)
+    size = 2 * np.pi / q0
+    cell = random_surface(psd, 256, size, rng=3, sampling="cell")
+    point = random_surface(psd, 256, size, rng=3, sampling="point")
+    assert cell.rms_height() == pytest.approx(psd.h_rms(), rel=0.01)
+    assert cell.rms_slope() == pytest.approx(psd.rms_slope(), rel=0.01)
+    assert point.rms_height() > 1.2 * psd.h_rms()
+    assert cell.metadata["sampling"] == "cell"
+    np.testing.assert_array_equal(cell.heights, random_surface(psd, 256, size, rng=3, sampling="cell").heights)
+
+
+def test_unknown_sampling_is_rejected():
+    from persson.spectrum import SelfAffinePSD
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=1e4, q_cutoff=1e5, h_rms=1e-6)
+    with pytest.raises(ValueError, match="sampling"):
+        random_surface(psd, 64, 2 * np.pi / 1e4, rng=1, sampling="mean")
