@@ -417,7 +417,8 @@ class SeparationGrid:
         ``p0 / A_k``.  Intervals over which ``A`` drops by less than 1e-5 relative are merged
         (see :func:`_block_ends`).
         Then ``sum Delta A_k + A(zeta1) = A(q0) = 1`` and, with the mean-preserving folded normals
-        of :func:`_mean_preserving_folded_normals`, ``int u P_u du = u(p0)`` exactly.
+        of :func:`_mean_preserving_folded_normals`, ``int u P_u du = u(p0)`` except for the rim
+        pieces described there.
 
         Parameters
         ----------
@@ -452,7 +453,7 @@ def _folded_normal_mean(centre, width):
 
 
 def _mean_preserving_folded_normals(mean_gaps, widths, iterations: int = 60):
-    """Centres and widths (m) of folded normals whose means equal ``mean_gaps`` exactly.
+    """Centres (m) of folded normals whose means equal ``mean_gaps`` wherever that is possible.
 
     Almqvist et al. (2011) place the Gaussian of the area that leaves contact in interval k at
     its mean gap ``u1_k`` and mirror it at ``u = 0`` to keep all weight on ``u >= 0``; the mirror
@@ -460,9 +461,17 @@ def _mean_preserving_folded_normals(mean_gaps, widths, iterations: int = 60):
     spectrum at 100 V, 3.6 % at 1 MPa), so ``int u P_u du`` no longer equals ``u(p)``.  Here the
     centre is moved instead so that each folded piece has mean ``u1_k`` (the folded mean is
     convex and increasing in the centre, so Newton's method from ``centre = u1_k`` converges
-    monotonically).  Where even a centre at 0 gives too large a mean
-    (``u1_k < h_k sqrt(2/pi)``, rim pieces with little resolved gap), the piece is a half-normal
-    of width ``u1_k sqrt(pi/2)``.  Both keep ``int u P_u du = u(p)`` exact.
+    monotonically).  Rim pieces with ``u1_k < h_k sqrt(2/pi)`` cannot reach their mean with a
+    centre >= 0; they keep centre 0 and Almqvist's width ``h_k`` (narrowing them instead would
+    create spikes of width ~1e-16 m at ``u = 0``).  Measured: ``int u P_u du / u(p) - 1`` is below
+    1.3e-5 up to 0.1 MPa and 4.4e-4 at 1 MPa for the finger presets, but grows without bound as
+    the contact approaches full contact (A/A0 = 0.96: u(p) is sub-nanometre while the rim pieces
+    are nanometres wide), where the Almqvist density and u(p) are not consistent.
+
+    Returns
+    -------
+    (centres, widths) : tuple of numpy.ndarray
+        Centres in m and the unchanged widths in m.
     """
     half_normal = mean_gaps < widths * np.sqrt(2.0 / np.pi)
     centres = np.where(half_normal, 0.0, mean_gaps)
@@ -474,7 +483,6 @@ def _mean_preserving_folded_normals(mean_gaps, widths, iterations: int = 60):
         centres[shifted] = np.maximum(centres[shifted] - step, 0.0)
         if np.all(np.abs(excess) <= 1e-14 * np.maximum(mean_gaps[shifted], 1e-300)):
             break
-    widths = np.where(half_normal & (mean_gaps > 0), mean_gaps * np.sqrt(np.pi / 2.0), widths)
     return centres, widths
 
 

@@ -154,10 +154,14 @@ def test_separation_pdf_mean_is_mean_separation():
 @pytest.mark.parametrize("pressure", [1e3, 15.5e3, 1e5])
 def test_recipe_moments_telescope(psd, pressure):
     # sum_k Delta A_k u1_k = u(p0) A(q0) - u(zeta1) A(zeta1) = u(p0) (sheet 2.2 recipe), and every folded
-    # piece is placed so that its own mean is u1_k: the density's mean is u(p0) exactly.
+    # piece that can be is placed so that its own mean is u1_k: only rim pieces (u1_k < h_k sqrt(2/pi))
+    # add to the mean, which keeps it within 1e-4 of u(p0) at these loads (the issue asks for 1e-3).
     solution = MeanField(psd, HALF_SPACE).solve(pressure)
     d = solution.separation_distribution
-    assert d.mean == pytest.approx(solution.mean_separation, rel=1e-10, abs=0)
+    rim = d.centres == 0
+    rim_excess = np.sum(d.weights[rim] * d.widths[rim]) * np.sqrt(2 / np.pi)
+    assert abs(d.mean - solution.mean_separation) <= rim_excess + 1e-12 * solution.mean_separation
+    assert d.mean == pytest.approx(solution.mean_separation, rel=1e-4, abs=0)
     # second route: the mean by quadrature of u P_u(u) on a fine logarithmic grid
     u = np.geomspace(1e-6 * d.widths.min(), 1e-2, 40001)
     by_quadrature = np.trapezoid(u * u * d.pdf(u), np.log(u))
@@ -169,7 +173,12 @@ def test_folded_pieces_keep_their_mean_gaps():
     means = np.array([0.0, 1e-9, 0.5e-6, 0.8e-6, 1e-6, 3e-6])
     widths = np.full(means.shape, 1e-6)
     centres, new_widths = _mean_preserving_folded_normals(means, widths)
-    np.testing.assert_allclose(_folded_normal_mean(centres[1:], new_widths[1:]), means[1:], rtol=1e-12)
+    reachable = means >= widths * np.sqrt(2 / np.pi)
+    np.testing.assert_allclose(_folded_normal_mean(centres[reachable], widths[reachable]), means[reachable],
+                               rtol=1e-12)
+    # rim pieces stay at the wall with Almqvist's width
+    assert np.all(centres[~reachable] == 0)
+    np.testing.assert_array_equal(new_widths, widths)
     assert np.all(centres >= 0) and np.all(centres <= means)
     # a piece far from the wall is left where the Almqvist recipe puts it
     assert centres[-1] == pytest.approx(means[-1], rel=1e-2)
