@@ -29,13 +29,22 @@ from typing import Any, Mapping
 FIGURES: Mapping[str, str] = MappingProxyType({
     "S1": "compare.figures.schematic_length_scales",
     "S2": "compare.figures.schematic_layered_slab",
+    "S3a": "compare.figures.s3a_westergaard",
+    "S3b": "compare.figures.s3b_coated_sphere",
     "S4": "compare.figures.schematic_charges",
+    "S5": "compare.figures.s5_frequency",
+    "S6": "compare.figures.s6_separation",
+    "S7": "compare.figures.s7_field",
+    "S8": "compare.figures.s8_pressure",
+    "S9": "compare.figures.s9_stress",
+    "S10": "compare.figures.s10_stress_contribution",
+    "S11": "compare.figures.s11_bem_maps",
     "Eeff": "compare.figures.effective_modulus",
     "voltage": "compare.figures.voltage_dependence",
+    "slope": "compare.figures.slope_dependence",
+    "agreement": "compare.figures.agreement",
     # Modules being written; register each here, in SI order, once its file exists
     # (tests/test_compare_figures.py builds every registered figure in tiny mode):
-    #   "S3a":     Westergaard sinusoid, RMD vs analytic
-    #   "S3b":     rigid sphere on a coated half-space, RMD vs semi-analytic
     #   "S5":      A_on/A_off against the drive frequency
     #   "S6".."S10": mean-field separation, stress and S-function distributions
     #   "S11":     BEM fields and PDFs at 400 V

@@ -1,0 +1,110 @@
+"""Contact laws between the elastic surface and the rigid flat (SI eq. A4).
+
+The solver accepts three kinds of normal interaction ``sigma_c(u)`` between the separation
+``u`` (m) and the repulsive contact stress (Pa, compressive > 0):
+
+* :class:`HardWall`: exact non-penetration, ``u >= 0``, ``sigma_c >= 0``, ``u sigma_c = 0``.
+* :class:`LennardJonesWall`: the integrated repulsive term of the 12-6 Lennard-Jones law used by
+  the SI for the adhesionless interaction, ``sigma_c = 8 dgamma / (3 u0) (u0 / u)^9``
+  (reference sheet 4.2; Greenwood 1997).  The attractive ``-(u0/u)^3`` term is left out, as in
+  the SI: attraction here is electrostatic only.
+* any plug-in object following :class:`InteractionLaw`.
+
+The electroadhesive Maxwell stress (SI eq. A5) is not a contact law: it acts everywhere and is
+passed to the solver separately (``persson.electro.Electroadhesion``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from persson._validation import require_positive
+
+__all__ = ["InteractionLaw", "HardWall", "LennardJonesWall", "CONTACT_STRESS_FRACTION"]
+
+CONTACT_STRESS_FRACTION = 1e-3
+"""Contact criterion of a smooth law: a node is in contact where ``sigma_c(u)`` exceeds this
+fraction of the largest contact stress in the cell.  For the Lennard-Jones wall this is
+``u < 10^(1/3) u_min ~ 2.15 u_min`` (``u_min`` the separation of the most loaded node), i.e. the
+reference sheet's ``u < 1.5 u0`` when the most loaded node sits at ``0.7 u0`` (contact stresses
+of order ``8 dgamma / (3 u0)``, the skin case); unlike a fixed multiple of ``u0`` it stays
+insensitive when the contact stresses are far below or above the wall prefactor."""
+
+
+@runtime_checkable
+class InteractionLaw(Protocol):
+    """A repulsive contact law ``sigma_c(u)`` usable by :class:`bem.solver.RMDSolver`.
+
+    Required methods (vectorised over numpy arrays of separations ``u`` > 0, in m):
+
+    * ``stress(u)``: contact stress in Pa, compressive > 0, decreasing with ``u``;
+    * ``stress_derivative(u)``: ``d sigma_c / du`` in Pa/m (<= 0).
+
+    Contact criterion: ``sigma_c`` above :data:`CONTACT_STRESS_FRACTION` of the largest contact
+    stress in the cell.
+
+    The solver integrates the law explicitly where it is soft and, where its stiffness
+    ``-d sigma_c / du`` exceeds a few times the largest elastic stiffness of the grid, solves it
+    node by node for the separation that carries the local elastic stress (a Newton step on
+    ``log sigma_c`` against ``log u``, exact for power laws).  A law must therefore be
+    positive, strictly decreasing and smooth for ``u > 0``.
+    """
+
+    def stress(self, u): ...
+
+    def stress_derivative(self, u): ...
+
+
+@dataclass(frozen=True)
+class HardWall:
+    """Rigid, frictionless, non-adhesive wall: ``u >= 0``, contact pressure >= 0, ``u p = 0``.
+
+    Enforced exactly by the solver (contact nodes are held at ``u = 0``; the pressure there is the
+    reaction).  Contact criterion: contact pressure > 0 (equivalently ``u == 0``).
+    """
+
+
+@dataclass(frozen=True)
+class LennardJonesWall:
+    """Integrated repulsive Lennard-Jones wall ``sigma_c(u) = 8 energy / (3 range) (range / u)^9``.
+
+    Reference sheet 4.2 (the repulsive part of ``p(u) = 8 dgamma/(3 u0) [(u0/u)^9 - (u0/u)^3]``,
+    SI eq. A4).  The defaults give a prefactor of 26.7 MPa, about ``E_SC h' / 2`` of the skin.
+
+    Parameters
+    ----------
+    energy : float
+        Adhesion energy scale ``dgamma`` in J/m^2 (> 0).
+    range : float
+        Interaction range ``u0`` in m (> 0).
+
+    Notes
+    -----
+    Contact criterion: see :data:`CONTACT_STRESS_FRACTION`.
+    """
+
+    energy: float = 0.05
+    range: float = 5e-9
+
+    def __post_init__(self):
+        require_positive("energy", self.energy, "J/m^2")
+        require_positive("range", self.range, "m")
+
+    @property
+    def prefactor(self) -> float:
+        """``8 energy / (3 range)`` in Pa: the stress at ``u = range``."""
+        return 8.0 * self.energy / (3.0 * self.range)
+
+    def stress(self, u):
+        """Repulsive stress in Pa (compressive > 0) at separation ``u`` (m, > 0)."""
+        ratio = self.range / np.asarray(u, dtype=float)
+        ratio2 = ratio * ratio
+        ratio4 = ratio2 * ratio2
+        return self.prefactor * (ratio4 * ratio4 * ratio)
+
+    def stress_derivative(self, u):
+        """``d sigma_c / du = -9 sigma_c / u`` in Pa/m."""
+        u = np.asarray(u, dtype=float)
+        return -9.0 * self.stress(u) / u

@@ -1,0 +1,693 @@
+"""Deterministic residual-molecular-dynamics (RMD) boundary-element contact solver (SI section A).
+
+Model (SI eqs. A1-A5, Fig. S1D)
+-------------------------------
+The surface heights are the roughness ``h`` of the *equivalent elastic solid* pressed against a
+rigid, ideally flat counter-surface (``h > 0`` toward the flat; measured from its mean plane,
+``<h> = 0``).  On the periodic grid
+
+    u = u_bar + w - (h - w_pl + <w_pl>)        (A1)   separation, m
+    sigma = sigma_c(u) - sigma_adh(u)           (A2)   compressive > 0, Pa
+    w_q = M_zz(q) sigma_q,  q != 0              (A3)   <w> = 0
+    sigma_c = f(u)                              (A4)   contact law (bem.interactions)
+    sigma_adh = f eps0 V^2 / (u + h0)^2         (A5)   persson.electro.Electroadhesion, tension
+
+and the mean stress ``<sigma>`` is the nominal pressure.  Under displacement control
+(:meth:`RMDSolver.solve`) ``u_bar`` is imposed and the pressure is an output, as in the SI;
+under load control (:meth:`RMDSolver.solve_pressure`) the pressure is imposed.  With a hardness
+``p_pl`` the plastic displacement ``w_pl`` grows locally so that the contact stress never
+exceeds ``p_pl`` (SI, after A5): nodes where the elastic stress would exceed it carry exactly
+``p_pl`` and sit at the separation ``u_pl`` with ``sigma_c(u_pl) = p_pl`` (0 for the hard
+wall: a saturated-pressure constraint ``0 <= p <= p_pl``).  Plastic flow is irreversible from one
+call to the next: a warm start keeps the ``w_pl`` of its initial state and only adds to it.
+
+Algorithm
+---------
+The unknown is the elastic gap ``g = u_bar + w - h_e`` (``h_e`` the heights with the plastic
+displacement of the initial state, zero mean).  Each step evaluates the stress the elasticity
+demands from the wall, ``p = p_ext + K[g + h_e] + sigma_adh`` (``K = 1/M_zz``, one rfft2/irfft2
+pair) and sorts the nodes: *held* nodes, whose gap is fixed by the wall (hard-wall contact at
+``u = 0`` with ``0 <= p <= p_pl``; for a smooth law, nodes where the law is stiffer than
+``STIFF_WALL_FACTOR`` times the stiffest elastic mode, whose gap is set node by node to
+``sigma_c^-1(p)``), and *dynamic* nodes (free, or plastic at ``p_pl``), which feel the force
+``f = sigma_applied - p``.  The dynamic nodes follow damped Newtonian dynamics integrated with
+velocity Verlet in momentum form (heavy-ball):
+
+    pi <- beta pi + alpha f,    v = P F^-1[ M F[P pi] ],    g <- g + v
+
+with ``P`` the mask of dynamic nodes and Fourier masses ``1/M_zz(q)``: the mass of each mode is
+its stiffness, so the free dynamics is preconditioned by the compliance (one more FFT pair;
+every step costs two pairs).  The held nodes are not mass-weighted: they are projected (the
+hard wall clips ``g`` at 0 and zeroes the momentum of nodes that hit it).  The mean mode gets the
+compliance of the longest wavelength on the grid (load control), or is fixed by projecting out
+the mean velocity of the free nodes and restoring ``<u> = u_bar`` exactly (displacement control).
+
+With time step 1 the constant damping is ``beta = ((sqrt L - sqrt mu)/(sqrt L + sqrt mu))^2`` and
+the step ``alpha = 4 / (sqrt L + sqrt mu)^2`` (optimal heavy-ball for a spectrum in ``[mu, L]``).
+The lower bound ``mu = SPECTRUM_FLOOR`` follows from the Schur complement (the compliance of
+the free nodes is at least the inverse of their stiffness) with a margin for the mean mode; the
+upper bound ``L`` grows with the grid and is adapted on the fly from the Rayleigh quotient of the
+velocity, ``<v, -delta f> / <v, pi>``, raised by ``BOUND_MARGIN`` when it is exceeded and let
+decay by ``BOUND_DECAY`` per step towards ``BOUND_MARGIN`` times the largest recent quotient.
+
+Convergence: the rms over all nodes of the force imbalance (dynamic nodes: ``f``; held
+smooth-law nodes: ``sigma_c(u) - p``) divided by the pressure scale ``|p_ext| + <sigma_adh>``
+(the mean pressure without electroadhesion) must fall below ``tol``, and so must the relative
+force-balance error ``|<sigma_c> - <sigma_adh> - p_ext| / scale``.  A run that stops at
+``max_steps`` returns a state with ``converged=False`` and emits a :class:`ConvergenceWarning`
+(or raises :class:`ConvergenceError` with ``raise_on_failure=True``): non-convergence is never
+silent.
+
+Performance: about 70 % of a step is the two FFT pairs; the rest is some fifteen elementwise
+passes (work arrays are reused between steps).  Set ``OPENBLAS_NUM_THREADS=1`` in the
+environment (before numpy is imported) and let the FFT use the cores through ``workers``.  From
+2048 x 2048 on, glibc serves every array with fresh ``mmap`` pages whose page faults cost as
+much as the transforms; ``MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824``
+in the environment of the Python process avoids that.  See ``benchmarks/bench_rmd.py``.
+"""
+from __future__ import annotations
+
+import logging
+import numbers
+import warnings
+from typing import Iterator, NamedTuple
+
+import numpy as np
+from scipy import fft, optimize
+
+from persson import __version__
+from persson._validation import require_positive
+
+from .interactions import CONTACT_STRESS_FRACTION, HardWall, InteractionLaw
+from .kernel import SpectralKernel
+from .state import ContactState, ConvergenceError, ConvergenceWarning
+from .surface import Surface
+
+__all__ = ["RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
+
+logger = logging.getLogger(__name__)
+
+SPECTRUM_FLOOR = 0.7
+"""Lower spectral bound ``mu`` of the mass-weighted operator used for the damping (dimensionless)."""
+
+INITIAL_BOUND_PREFACTOR, INITIAL_BOUND_EXPONENT = 0.15, 0.7
+"""Cold-start upper bound ``L = 0.15 n^0.7`` (``n`` nodes per side), adapted during the run.
+
+Measured largest eigenvalues of the mass-weighted operator at the solution of self-affine
+surfaces rough down to the grid scale (10 % contact): 5.7, 9.3, 14.7 and 24.3 at n = 256, 512,
+1024 and 2048, i.e. ``0.12 n^0.7``; the bound starts 25 % above (an underestimate costs a
+chaotic transient, an overestimate only a slower rate until the bound has decayed)."""
+
+BOUND_MARGIN = 1.3
+"""Factor between the largest measured Rayleigh quotient and the bound ``L``."""
+
+BOUND_DECAY = 0.95
+"""Per-step decay of ``L`` while no quotient comes near it (lets a transient overshoot relax)."""
+
+BOUND_WINDOW = 20
+"""Number of recent Rayleigh quotients that floor the decay of ``L``."""
+
+STIFF_WALL_FACTOR = 3.0
+"""A smooth law stiffer than this times the stiffest elastic mode is solved node by node."""
+
+REACH_FRACTION = 1e-14
+"""A smooth law is taken as zero where its stress is below this fraction of its stress at the
+held-region boundary (relative to any realistic pressure scale, below double precision)."""
+
+DEFAULT_MAX_STEPS = 2000
+"""Default step limit of one solve."""
+
+_MIN_AREA_GUESS, _MAX_AREA_GUESS = 1e-3, 0.5
+
+
+class _Evaluation(NamedTuple):
+    """Forces of one step (see ``_HardWallRule.evaluate``)."""
+
+    force: np.ndarray        # applied - demanded stress on dynamic nodes, 0 elsewhere (Pa)
+    dynamic: np.ndarray      # bool: dynamic nodes (free or plastic)
+    free: np.ndarray         # bool: nodes whose separation moves with g
+    residual_sq: float       # sum over all nodes of the squared force imbalance (Pa^2)
+    external_pressure: float  # p_ext used (imposed, or the multiplier of u_bar) (Pa)
+    held: np.ndarray | None = None  # flat indices of the held nodes of a smooth law
+
+
+class _Relaxed(NamedTuple):
+    gap: np.ndarray
+    demand: np.ndarray        # zero-mean elastic stress + adhesion, K[g + h_e] + sigma_adh (Pa)
+    external_pressure: float
+    history: list
+    converged: bool
+    force_balance_error: float
+    spectral_bound: float
+
+
+def _scalar_inverse(function, target: float) -> float:
+    """The ``u > 0`` (m) where a positive, decreasing ``function(u)`` equals ``target``."""
+    low = high = 1e-9
+    while function(low) < target:
+        low *= 0.5
+    while function(high) > target:
+        high *= 2.0
+    return float(optimize.brentq(lambda u: np.log(function(u) / target), low, high,
+                                 xtol=1e-14 * low, rtol=4.0 * np.finfo(float).eps))
+
+
+def _stop(nodes: np.ndarray, landing: float, gap, momentum, velocity) -> None:
+    """Put the listed nodes (flat indices) at the gap ``landing`` (m) with zero momentum and velocity."""
+    if nodes.size:
+        gap.ravel()[nodes] = landing
+        momentum.ravel()[nodes] = 0.0
+        velocity.ravel()[nodes] = 0.0
+
+
+def _heavy_ball(bound: float) -> tuple[float, float]:
+    """Step ``alpha`` and momentum factor ``beta`` for a spectrum in ``[SPECTRUM_FLOOR, bound]``."""
+    root_high, root_low = np.sqrt(bound), np.sqrt(SPECTRUM_FLOOR)
+    return 4.0 / (root_high + root_low) ** 2, ((root_high - root_low) / (root_high + root_low)) ** 2
+
+
+class _HardWallRule:
+    """Exact non-penetration, optionally with a saturated pressure ``0 <= p <= hardness``.
+
+    The gap ``g`` encodes the node sets: ``g > 0`` free, ``g == 0`` held in contact, ``g < 0``
+    plastic (elastic gap below the wall, closed by plastic displacement ``-g``).  Work arrays
+    are kept between steps (fresh large allocations are slow).
+    """
+
+    floor = 0.0  # separation of a node in contact / in plastic flow (m)
+
+    def __init__(self, hardness: float | None, shape: tuple[int, int]):
+        self.hardness = hardness
+        self._force = np.empty(shape)
+        self._free = np.empty(shape, dtype=bool)
+        self._mask = np.empty(shape, dtype=bool)
+        if hardness is not None:
+            self._plastic = np.empty(shape, dtype=bool)
+            self._dynamic = np.empty(shape, dtype=bool)
+
+    def initial_gap(self, gap: np.ndarray) -> np.ndarray:
+        return np.maximum(gap, 0.0, out=gap)
+
+    def evaluate(self, gap, demand, external_pressure, guess) -> _Evaluation:
+        """Forces for the gap ``g`` and the elastic demand ``K[g + h_e] + sigma_adh`` (Pa).
+
+        ``external_pressure`` None means displacement control: it is then the multiplier that
+        zeroes the net force on the free nodes, and ``guess`` (its last value, Pa) sorts the
+        nodes.  The returned force array is reused by the next call.
+        """
+        if external_pressure is not None:
+            guess = external_pressure
+        free = np.greater(gap, 0.0, out=self._free)
+        free |= np.less(demand, -guess, out=self._mask)  # contact nodes under tension are released
+        force = np.subtract(0.0 if external_pressure is None else -external_pressure, demand, out=self._force)
+        if self.hardness is None:
+            dynamic = free
+        else:
+            plastic = np.less(gap, 0.0, out=self._plastic)
+            pressed = np.greater(demand, self.hardness - guess, out=self._mask)
+            pressed &= ~free
+            plastic |= pressed
+            dynamic = np.logical_or(free, plastic, out=self._dynamic)
+            force.ravel()[np.flatnonzero(plastic)] += self.hardness
+        if external_pressure is None:
+            count = np.count_nonzero(free)
+            external_pressure = float(np.vdot(force, free)) / count if count else guess
+            force -= external_pressure
+        force *= dynamic
+        return _Evaluation(force, dynamic, free, float(np.vdot(force, force)), external_pressure)
+
+    def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
+        """After the move: nodes that reached the wall stop there (held; momentum zeroed)."""
+        if self.hardness is None:
+            stopped = np.less(gap, 0.0, out=self._mask)
+        else:  # free nodes that hit the wall, plastic nodes that rose back to it
+            stopped = (evaluation.free & (gap < 0)) | (~evaluation.free & evaluation.dynamic & (gap > 0))
+        if stopped.any():
+            _stop(np.flatnonzero(stopped), 0.0, gap, momentum, velocity)
+
+    def separation(self, gap: np.ndarray) -> np.ndarray:
+        return np.maximum(gap, 0.0)
+
+    def contact_stress(self, gap, pressure) -> tuple[np.ndarray, np.ndarray]:
+        """Final contact pressure (Pa) and plastic mask from the gap and the demanded stress."""
+        at_wall = gap <= 0
+        ceiling = np.inf if self.hardness is None else self.hardness
+        stress = np.where(at_wall, np.clip(pressure, 0.0, ceiling), 0.0)
+        if self.hardness is None:
+            return stress, np.zeros(gap.shape, dtype=bool)
+        plastic = (gap < 0) | (at_wall & (pressure >= self.hardness))
+        stress[plastic] = self.hardness
+        return stress, plastic
+
+    def contact_mask(self, separation, stress) -> np.ndarray:
+        return stress > 0
+
+
+class _SmoothWallRule:
+    """A smooth contact law: explicit where soft, solved node by node where stiff.
+
+    Node sets from the gap: ``g < u_pl`` plastic (only with a hardness), ``u_pl <= g < g_stiff``
+    held (the law is stiffer than ``STIFF_WALL_FACTOR`` times the stiffest elastic mode),
+    ``g >= g_stiff`` free.  The law is evaluated only below its reach ``g_reach``, where its
+    stress has fallen to ``REACH_FRACTION`` of ``sigma_c(g_stiff)``; beyond it counts as zero.
+    """
+
+    def __init__(self, law, hardness: float | None, max_elastic_stiffness: float, shape: tuple[int, int]):
+        self.law = law
+        self.hardness = hardness
+        self._force = np.empty(shape)
+        self._free = np.empty(shape, dtype=bool)
+        self._dynamic = np.empty(shape, dtype=bool)
+        threshold = STIFF_WALL_FACTOR * max_elastic_stiffness
+        self.stiff_gap = _scalar_inverse(lambda u: -float(law.stress_derivative(u)), threshold)
+        stiff_stress = float(law.stress(self.stiff_gap))
+        self.release_stress = 0.5 * stiff_stress
+        self.reach = _scalar_inverse(lambda u: float(law.stress(u)), REACH_FRACTION * stiff_stress)
+        self.floor = 0.0 if hardness is None else _scalar_inverse(lambda u: float(law.stress(u)), hardness)
+        self.lowest_gap = 0.5 * self.stiff_gap  # lowest start / landing gap of a node without hardness
+
+    def inverse(self, stress: np.ndarray, start: np.ndarray) -> np.ndarray:
+        """Separation (m) carrying ``stress`` (Pa): one Newton step on ``log sigma`` vs ``log u``."""
+        current = self.law.stress(start)
+        slope = start * self.law.stress_derivative(start) / current  # d log sigma / d log u
+        return start * np.exp(np.log(stress / current) / slope)
+
+    def initial_gap(self, gap: np.ndarray) -> np.ndarray:
+        return np.maximum(gap, self.lowest_gap if self.hardness is None else self.floor, out=gap)
+
+    def evaluate(self, gap, demand, external_pressure, guess) -> _Evaluation:
+        """As :meth:`_HardWallRule.evaluate`; held nodes are listed (flat indices) for :meth:`settle`."""
+        flat = gap.ravel()
+        near = np.flatnonzero(flat < self.reach)
+        near_gap = flat[near]
+        near_stress = self.law.stress(np.maximum(near_gap, self.floor))
+        near_held = near_gap < self.stiff_gap
+        still = near[near_held]  # held and plastic nodes: their separation does not move with g
+        if self.hardness is not None:
+            near_plastic = near_gap < self.floor
+            near_stress[near_plastic] = self.hardness
+            near_held &= ~near_plastic
+        held = near[near_held]
+        imbalance = self._force
+        imbalance.fill(0.0)
+        imbalance.ravel()[near] = near_stress
+        imbalance -= demand
+        free = self._free
+        free.fill(True)
+        free.ravel()[still] = False
+        if external_pressure is None:
+            count = np.count_nonzero(free)
+            external_pressure = float(np.vdot(imbalance, free)) / count if count else guess
+        imbalance -= external_pressure
+        residual_sq = float(np.vdot(imbalance, imbalance))
+        dynamic = self._dynamic
+        dynamic.fill(True)
+        dynamic.ravel()[held] = False
+        imbalance *= dynamic
+        return _Evaluation(imbalance, dynamic, free, residual_sq, external_pressure, held)
+
+    def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
+        """Held nodes take the separation that carries the demanded stress; no node below the floor."""
+        held = evaluation.held
+        flat = gap.ravel()
+        target = np.maximum(demand.ravel()[held] + evaluation.external_pressure, self.release_stress)
+        if self.hardness is None:
+            flat[held] = self.inverse(target, flat[held])
+            landing = self.lowest_gap  # a free node thrown below the held region is put back into it
+            stopped = evaluation.free & (gap < landing)
+        else:  # a node asked for more than the hardness goes plastic, just below u_pl
+            flat[held] = np.where(target < self.hardness,
+                                  self.inverse(np.minimum(target, self.hardness), flat[held]),
+                                  self.floor * (1.0 - 1e-12))
+            landing = self.floor  # as the hard wall: free nodes stop at u_pl, rising plastic nodes too
+            stopped = (evaluation.free & (gap < landing)) | (~evaluation.free & evaluation.dynamic & (gap > landing))
+        _stop(np.flatnonzero(stopped), landing, gap, momentum, velocity)
+        entering = np.flatnonzero(evaluation.free & (gap < self.stiff_gap))  # held from the next step on
+        momentum.ravel()[entering] = 0.0
+        velocity.ravel()[entering] = 0.0
+
+    def separation(self, gap: np.ndarray) -> np.ndarray:
+        return np.maximum(gap, self.floor)
+
+    def contact_stress(self, gap, pressure) -> tuple[np.ndarray, np.ndarray]:
+        stress = self.law.stress(np.maximum(gap, self.floor))
+        if self.hardness is None:
+            return stress, np.zeros(gap.shape, dtype=bool)
+        plastic = gap < self.floor
+        stress[plastic] = self.hardness
+        return stress, plastic
+
+    def contact_mask(self, separation, stress) -> np.ndarray:
+        return stress > CONTACT_STRESS_FRACTION * stress.max()
+
+
+class RMDSolver:
+    """Residual-molecular-dynamics BEM for a rough elastic solid on a rigid flat (SI section A).
+
+    The surface heights are the roughness of the elastic solid against a rigid flat (the SI's
+    equivalent system, Fig. S1D).  Sign convention (SI eq. A1):
+    ``u = u_bar + w - (h - w_pl + <w_pl>)``, ``w = M_zz sigma`` with compressive ``sigma > 0``.
+    See the module docstring for the model, the algorithm and the convergence criterion.
+
+    Parameters
+    ----------
+    surface : bem.surface.Surface
+        Heights in m (``h > 0`` toward the flat; the mean is removed) on a periodic grid.
+    solid : persson.solids solid
+        ``HalfSpace`` or ``LayeredSolid`` (anything with a real, positive ``compliance(q)`` in
+        m/Pa, and ``stress_transfer(q, depth)`` for :meth:`ContactState.subsurface_stress`).
+    interaction : HardWall or InteractionLaw
+        Contact law (default: the exact hard wall).  Any object with ``stress(u)`` and
+        ``stress_derivative(u)`` (Pa, Pa/m) is accepted; see :class:`bem.interactions.InteractionLaw`.
+    electroadhesion : persson.electro.Electroadhesion, optional
+        Maxwell stress law (SI A5), applied everywhere as a tension; in contact its value is
+        ``stress(u)`` at the contact separation (``stress(0)`` for the hard wall).  Any object
+        with ``stress(u)`` in Pa.
+    hardness : float, optional
+        Surface hardness ``p_pl`` in Pa (> 0); None (default): purely elastic.
+    workers : int
+        FFT worker threads (``scipy.fft``; -1 uses all cores).
+    """
+
+    def __init__(self, surface: Surface, solid, interaction=HardWall(), electroadhesion=None,
+                 hardness: float | None = None, workers: int = -1):
+        if not isinstance(surface, Surface):
+            raise ValueError(f"surface must be a bem.surface.Surface, got {type(surface).__name__}")
+        if not (isinstance(interaction, HardWall) or isinstance(interaction, InteractionLaw)):
+            raise ValueError("interaction must be HardWall() or have stress(u) and stress_derivative(u) (Pa, Pa/m)")
+        if electroadhesion is not None and not callable(getattr(electroadhesion, "stress", None)):
+            raise ValueError("electroadhesion must be None or have stress(u) in Pa (persson.electro.Electroadhesion)")
+        if hardness is not None:
+            require_positive("hardness", hardness, "Pa")
+            hardness = float(hardness)
+        if not isinstance(workers, numbers.Integral) or workers == 0:
+            raise ValueError(f"workers must be a nonzero int (negative: all cores), got {workers!r}")
+        self.surface = surface
+        self.solid = solid
+        self.interaction = interaction
+        self.electroadhesion = electroadhesion
+        self.hardness = hardness
+        self._kernel = SpectralKernel.from_solid(solid, surface.shape, surface.size, int(workers))
+        self._heights = surface.heights - np.mean(surface.heights)
+        # mass-weighting: the mean mode gets the compliance of the longest wavelength
+        self._mass_weights = self._kernel.compliance.copy()
+        self._mass_weights[0, 0] = self._kernel.max_compliance
+        if isinstance(interaction, HardWall):
+            self._rule = _HardWallRule(hardness, surface.shape)
+        else:
+            self._rule = _SmoothWallRule(interaction, hardness, self._kernel.max_stiffness, surface.shape)
+
+    # --- public API ------------------------------------------------------------------------
+
+    def solve(self, mean_separation: float, tol: float = 1e-8, max_steps: int = DEFAULT_MAX_STEPS,
+              initial: ContactState | None = None, raise_on_failure: bool = False) -> ContactState:
+        """Equilibrium at an imposed mean separation ``u_bar`` (displacement control, SI section A).
+
+        Parameters
+        ----------
+        mean_separation : float
+            ``u_bar = <u>`` in m (> 0).
+        tol : float
+            Relative force residual and force-balance tolerance (> 0).
+        max_steps : int
+            Step limit (>= 1).
+        initial : ContactState, optional
+            Warm start (same grid): its separation, plastic displacement and spectral bound.
+        raise_on_failure : bool
+            Raise :class:`ConvergenceError` instead of warning when ``max_steps`` is reached.
+
+        Returns
+        -------
+        ContactState
+            The nominal pressure ``mean_pressure`` is an output.
+        """
+        require_positive("mean_separation", mean_separation, "m")
+        return self._run(None, float(mean_separation), tol, max_steps, initial, raise_on_failure)
+
+    def solve_pressure(self, mean_pressure: float, tol: float = 1e-8, max_steps: int = DEFAULT_MAX_STEPS,
+                       initial: ContactState | None = None, raise_on_failure: bool = False) -> ContactState:
+        """Equilibrium under an imposed nominal pressure (load control).
+
+        Parameters
+        ----------
+        mean_pressure : float
+            External load per nominal area in Pa (> 0), attraction included:
+            ``<sigma_c> - <sigma_adh>``.
+        tol, max_steps, initial, raise_on_failure
+            As in :meth:`solve`.
+        """
+        require_positive("mean_pressure", mean_pressure, "Pa")
+        return self._run(float(mean_pressure), None, tol, max_steps, initial, raise_on_failure)
+
+    def approach(self, separations=None, target_area: float | None = None, n_steps: int = 50,
+                 progress: bool = True, tol: float = 1e-8, max_steps: int = DEFAULT_MAX_STEPS,
+                 initial: ContactState | None = None) -> Iterator[ContactState]:
+        """Stepwise decrease of the mean separation, each step warm-started from the last (SI).
+
+        Returns a generator: states are yielded as they are solved, so an interrupted approach
+        keeps every finished step (the caller keeps what was yielded).  Each step is logged
+        (``logging``, logger ``bem.solver``, level INFO).  The arguments are checked at the call.
+
+        Parameters
+        ----------
+        separations : array_like, optional
+            Mean separations in m (> 0) to visit in the given order.  Default: ``n_steps``
+            equal decrements from first contact, ``u_bar = max(h) - <h>``, toward 0.
+        target_area : float, optional
+            Stop after the first state with ``area_fraction >= target_area`` (in (0, 1]).
+        n_steps : int
+            Number of decrements of the default schedule (>= 2).
+        progress : bool
+            Show a tqdm progress bar (silently skipped if tqdm is missing).
+        tol, max_steps
+            As in :meth:`solve`.
+        initial : ContactState, optional
+            Warm start of the first step.
+        """
+        if target_area is not None and not 0 < target_area <= 1:
+            raise ValueError(f"target_area must be in (0, 1], got {target_area!r}")
+        if separations is None:
+            if not isinstance(n_steps, numbers.Integral) or n_steps < 2:
+                raise ValueError(f"n_steps must be an int >= 2, got {n_steps!r}")
+            first_contact = float(self._heights.max())
+            if not first_contact > 0:
+                raise ValueError("the default schedule needs a rough surface (max(h) > <h>); pass separations (m)")
+            separations = first_contact * (1.0 - np.arange(1, n_steps) / n_steps)
+        else:
+            separations = np.atleast_1d(np.asarray(separations, dtype=float))
+            if separations.ndim != 1 or separations.size == 0:
+                raise ValueError("separations must be a non-empty 1-D sequence of mean separations (m)")
+            require_positive("separations", separations, "m")
+        return self._approach_steps(separations, target_area, progress, tol, max_steps, initial)
+
+    def _approach_steps(self, separations, target_area, progress, tol, max_steps, initial) -> Iterator[ContactState]:
+        bar = _progress_bar(len(separations), progress)
+        state = initial
+        try:
+            for index, separation in enumerate(separations):
+                state = self.solve(float(separation), tol=tol, max_steps=max_steps, initial=state)
+                logger.info("approach step %d/%d: mean separation %.6g m, mean pressure %.6g Pa, "
+                            "area fraction %.6g, %d RMD steps, converged %s", index + 1, len(separations),
+                            state.mean_separation, state.mean_pressure, state.area_fraction,
+                            state.n_steps, state.converged)
+                if bar is not None:
+                    bar.update(1)
+                    bar.set_postfix(area=f"{state.area_fraction:.4f}")
+                yield state
+                if target_area is not None and state.area_fraction >= target_area:
+                    return
+        finally:
+            if bar is not None:
+                bar.close()
+
+    # --- implementation ----------------------------------------------------------------------
+
+    def _run(self, mean_pressure, mean_separation, tol, max_steps, initial, raise_on_failure) -> ContactState:
+        require_positive("tol", tol)
+        if not isinstance(max_steps, numbers.Integral) or max_steps < 1:
+            raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+        kernel = self._kernel
+        if initial is not None:
+            if not isinstance(initial, ContactState) or initial.shape != kernel.shape:
+                raise ValueError(f"initial must be a ContactState on the {kernel.shape} grid")
+            plastic = initial.plastic_displacement
+            heights = self._heights - (plastic - np.mean(plastic))
+        else:
+            plastic = np.broadcast_to(0.0, kernel.shape)
+            heights = self._heights
+        spectrum = kernel.forward(heights)
+        height_stress = kernel.backward(spectrum * kernel.stiffness)
+        if initial is not None:
+            gap = np.array(initial.separation, dtype=float)
+            if mean_separation is not None:
+                gap += mean_separation - initial.mean_separation
+            bound = initial.spectral_bound
+        else:
+            gap = self._cold_start(spectrum, heights, mean_pressure, mean_separation)
+            bound = INITIAL_BOUND_PREFACTOR * np.sqrt(gap.size) ** INITIAL_BOUND_EXPONENT
+        self._rule.initial_gap(gap)
+        relaxed = self._relax(gap, height_stress, mean_pressure, mean_separation, tol, max_steps, bound)
+        state = self._state(relaxed, heights, plastic, mean_pressure, mean_separation, tol)
+        if not state.converged:
+            message = (f"RMD stopped after {state.n_steps} steps: residual {state.residual:.3e}, force-balance "
+                       f"error {state.force_balance_error:.3e} (tol {tol:.1e})")
+            if raise_on_failure:
+                raise ConvergenceError(message, state)
+            warnings.warn(message, ConvergenceWarning, stacklevel=3)
+        return state
+
+    def _cold_start(self, spectrum, heights, mean_pressure, mean_separation) -> np.ndarray:
+        """Undeformed surface at a rigid level ``c``: ``g = max(c - h, 0)``.
+
+        Load control: ``c`` gives the contact fraction ``2 p / (E h')`` of the small-load
+        theory (reference sheet 1.1, clipped to [0.001, 0.5]); displacement control: ``<g> = u_bar``.
+        """
+        if mean_pressure is not None:
+            kernel = self._kernel
+            weights = np.full(spectrum.shape[1], 2.0)
+            weights[0] = 1.0
+            if kernel.shape[1] % 2 == 0:
+                weights[-1] = 1.0
+            slope_spectrum = weights * kernel.wavevector**2 * np.abs(spectrum) ** 2
+            slope = np.sqrt(np.sum(slope_spectrum)) / heights.size
+            modulus = 2.0 * np.sum(slope_spectrum * kernel.stiffness / np.maximum(kernel.wavevector, 1e-300))
+            modulus /= max(np.sum(slope_spectrum), 1e-300)
+            if slope > 0 and modulus > 0:
+                area = np.clip(2.0 * mean_pressure / (modulus * slope), _MIN_AREA_GUESS, _MAX_AREA_GUESS)
+            else:
+                area = _MAX_AREA_GUESS
+            level = np.quantile(heights, 1.0 - area)
+        else:
+            level = optimize.brentq(lambda c: np.mean(np.maximum(c - heights, 0.0)) - mean_separation,
+                                    float(heights.min()), 2.0 * mean_separation + float(np.ptp(heights)))
+        return np.maximum(level - heights, 0.0)
+
+    def _relax(self, gap, height_stress, mean_pressure, mean_separation, tol, max_steps, bound) -> _Relaxed:
+        """Damped mass-weighted dynamics of the gap until the force residual is below ``tol``."""
+        kernel, rule = self._kernel, self._rule
+        stiffness, mass_weights = kernel.stiffness, self._mass_weights
+        shape, workers = kernel.shape, kernel.workers
+        nodes = gap.size
+        electro = self.electroadhesion
+        momentum = np.zeros(shape)
+        velocity = np.zeros(shape)
+        alpha, beta = _heavy_ball(bound)
+        recent_quotients: list[float] = []
+        previous = None  # (<v, f_old>, <v, pi>) of the last move
+        history = []
+        external = 0.0 if mean_pressure is None else mean_pressure
+        converged = False
+        balance = np.inf
+        evaluation = None
+        for step in range(max_steps + 1):
+            spectrum = fft.rfft2(gap, workers=workers)
+            spectrum *= stiffness
+            demand = fft.irfft2(spectrum, s=shape, workers=workers, overwrite_x=True)
+            demand += height_stress
+            adhesion_mean = 0.0
+            if electro is not None:
+                adhesive = electro.stress(rule.separation(gap))
+                adhesion_mean = float(np.mean(adhesive))
+                demand += adhesive
+            evaluation = rule.evaluate(gap, demand, mean_pressure, external)
+            external = evaluation.external_pressure
+            scale = abs(external) + adhesion_mean
+            residual = np.sqrt(evaluation.residual_sq / nodes) / scale if scale > 0 else (
+                0.0 if evaluation.residual_sq == 0 else np.inf)
+            history.append(residual)
+            if previous is not None and previous[1] > 0:
+                quotient = (previous[0] - float(np.vdot(velocity, evaluation.force))) / previous[1]
+                recent_quotients = (recent_quotients + [quotient])[-BOUND_WINDOW:]
+                if quotient > bound:
+                    bound = BOUND_MARGIN * quotient
+                elif quotient < bound / BOUND_MARGIN:
+                    bound = max(SPECTRUM_FLOOR * BOUND_MARGIN,
+                                bound * BOUND_DECAY, BOUND_MARGIN * max(recent_quotients))
+                alpha, beta = _heavy_ball(bound)
+            if residual < tol or step == max_steps:
+                balance = self._force_balance(gap, demand, external, scale)
+                converged = residual < tol and balance < tol
+                if converged or step == max_steps:
+                    break
+            force, dynamic = evaluation.force, evaluation.dynamic
+            force *= alpha
+            momentum *= beta
+            momentum += force  # held nodes keep zero momentum: the rules zero it when they stop
+            spectrum = fft.rfft2(momentum, workers=workers)
+            spectrum *= mass_weights
+            velocity = fft.irfft2(spectrum, s=shape, workers=workers, overwrite_x=True)
+            velocity *= dynamic
+            if mean_separation is not None:  # keep <u> fixed: no net motion of the free nodes
+                free_count = np.count_nonzero(evaluation.free)
+                if free_count:
+                    velocity -= (float(np.vdot(velocity, evaluation.free)) / free_count) * evaluation.free
+            gap += velocity
+            if mean_separation is not None and free_count:  # restore <u> = u_bar exactly
+                deficit = mean_separation * nodes - float(np.sum(rule.separation(gap)))
+                gap += (deficit / free_count) * evaluation.free
+            rule.settle(gap, momentum, velocity, evaluation, demand)
+            previous = (float(np.vdot(velocity, force)) / alpha, float(np.vdot(velocity, momentum)))
+        return _Relaxed(gap, demand, external, history, converged, balance, bound)
+
+    def _force_balance(self, gap, demand, external, scale) -> float:
+        """``|<sigma_c> - <sigma_adh> - p_ext| / scale`` for the current gap."""
+        stress, _ = self._rule.contact_stress(gap, demand + external)
+        adhesion = 0.0
+        if self.electroadhesion is not None:
+            adhesion = float(np.mean(self.electroadhesion.stress(self._rule.separation(gap))))
+        error = abs(float(np.mean(stress)) - adhesion - external)
+        return error / scale if scale > 0 else error
+
+    def _state(self, relaxed: _Relaxed, heights, plastic_before, mean_pressure, mean_separation, tol) -> ContactState:
+        rule, gap = self._rule, relaxed.gap
+        separation = rule.separation(gap)
+        contact_pressure, plastic = rule.contact_stress(gap, relaxed.demand + relaxed.external_pressure)
+        if self.electroadhesion is not None:
+            adhesive = np.asarray(self.electroadhesion.stress(separation), dtype=float)
+        else:
+            adhesive = np.broadcast_to(0.0, gap.shape)
+        plastic_increment = np.maximum(rule.floor - gap, 0.0)
+        if np.any(plastic_increment > 0) or plastic_before.strides != (0, 0):
+            plastic_displacement = plastic_before + plastic_increment
+        else:
+            plastic_displacement = plastic_before
+        displacement = gap - np.mean(gap) + heights
+        parameters = {
+            "interaction": self.interaction,
+            "electroadhesion": self.electroadhesion,
+            "hardness": self.hardness,
+            "control": "pressure" if mean_pressure is not None else "separation",
+            "target": mean_pressure if mean_pressure is not None else mean_separation,
+            "tol": tol,
+            "surface": dict(self.surface.metadata),
+            "package_version": __version__,
+        }
+        return ContactState(
+            separation=separation,
+            contact_pressure=contact_pressure,
+            adhesive_stress=adhesive,
+            displacement=displacement,
+            plastic_displacement=plastic_displacement,
+            contact=rule.contact_mask(separation, contact_pressure),
+            plastic=plastic,
+            converged=relaxed.converged,
+            n_steps=len(relaxed.history) - 1,
+            residual=relaxed.history[-1],
+            residual_history=np.asarray(relaxed.history),
+            force_balance_error=relaxed.force_balance_error,
+            spectral_bound=relaxed.spectral_bound,
+            size=self.surface.size,
+            solid=self.solid,
+            parameters=parameters,
+        )
+
+
+def _progress_bar(total: int, enabled: bool):
+    """A tqdm bar, or None if disabled or tqdm is not installed."""
+    if not enabled:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, desc="approach", unit="step")

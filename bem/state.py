@@ -1,0 +1,355 @@
+"""The result of a boundary-element contact calculation, its statistics and its file format.
+
+A :class:`ContactState` holds the interface fields on the surface grid (SI eqs. A1-A5; sign
+convention of the SI: compressive stress > 0, displacement ``w > 0`` into the solid, separation
+``u >= 0``), the solver diagnostics, and enough provenance (solid, contact law, electroadhesion,
+hardness, surface metadata with the seed, package version) to be saved and reloaded as one
+``.npz`` file.
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import json
+import numbers
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping, NamedTuple
+
+import numpy as np
+from scipy import fft
+
+from persson._validation import require_nonnegative
+
+from .surface import wavevector_magnitudes
+
+__all__ = ["ContactState", "FieldHistogram", "ConvergenceError", "ConvergenceWarning"]
+
+_DEFAULT_BINS = 60
+_FIELD_NAMES = ("separation", "contact_pressure", "adhesive_stress", "displacement", "plastic_displacement")
+_MASK_NAMES = ("contact", "plastic")
+_REBUILDABLE_MODULES = ("persson.solids", "persson.electro", "bem.interactions")
+
+
+class ConvergenceWarning(RuntimeWarning):
+    """Emitted when a solve stops at ``max_steps`` before reaching its tolerance."""
+
+
+class ConvergenceError(RuntimeError):
+    """Raised instead of :class:`ConvergenceWarning` when ``raise_on_failure=True``.
+
+    Attributes
+    ----------
+    state : ContactState
+        The unconverged state, with its diagnostics (``residual``, ``residual_history``, ...).
+    """
+
+    def __init__(self, message: str, state: "ContactState"):
+        super().__init__(message)
+        self.state = state
+
+
+class FieldHistogram(NamedTuple):
+    """Histogram of an interface field, normalised per nominal area like the theory.
+
+    ``sum(density * diff(edges)) + delta_weight = 1`` when every node falls inside the edges.
+
+    Attributes
+    ----------
+    edges : numpy.ndarray
+        Bin edges (unit of the field; logarithmic by default).
+    density : numpy.ndarray
+        Probability density per nominal area (1/unit of the field), one value per bin, from the
+        nodes outside the delta.
+    delta_weight : float
+        Weight of the delta peak (fraction of nodes in it).
+    delta_location : float
+        Mean value of the field over the nodes in the delta peak (unit of the field).
+    """
+
+    edges: np.ndarray
+    density: np.ndarray
+    delta_weight: float
+    delta_location: float
+
+
+@dataclass(frozen=True, eq=False)
+class ContactState:
+    """Equilibrium (or last) state of the interface on the surface grid.
+
+    Attributes
+    ----------
+    separation : numpy.ndarray
+        Interfacial separation ``u`` in m (SI eq. A1), ``>= 0``.
+    contact_pressure : numpy.ndarray
+        Repulsive contact stress ``sigma_c`` in Pa (compressive, ``>= 0``).
+    adhesive_stress : numpy.ndarray
+        Magnitude of the electroadhesive (Maxwell) stress in Pa (``>= 0``, acts as tension; SI A5).
+    displacement : numpy.ndarray
+        Elastic normal displacement ``w`` in m, zero mean, positive into the solid (SI A3).
+    plastic_displacement : numpy.ndarray
+        Accumulated plastic displacement ``w_pl`` in m (``>= 0``; SI A1).
+    contact : numpy.ndarray of bool
+        Nodes in contact under the interaction's criterion (hard wall: ``u = 0`` with a contact
+        pressure > 0; smooth laws: ``bem.interactions.CONTACT_STRESS_FRACTION``).
+    plastic : numpy.ndarray of bool
+        Nodes where the contact stress sits at the hardness (plastic flow active).
+    converged : bool
+        Whether the residual and the force balance reached the tolerance.
+    n_steps : int
+        RMD (velocity-Verlet) steps taken; each costs two rfft2/irfft2 pairs.
+    residual : float
+        Final rms force residual per node relative to the pressure scale (see the solver).
+    residual_history : numpy.ndarray
+        The residual after every step.
+    force_balance_error : float
+        ``|mean(contact_pressure) - mean(adhesive_stress) - p_ext|`` relative to the pressure
+        scale, with ``p_ext`` the imposed load (load control) or the Lagrange multiplier of the
+        imposed mean separation (displacement control).
+    spectral_bound : float
+        Last estimate of the largest eigenvalue of the mass-weighted operator (dimensionless);
+        reused by warm starts.
+    size : (float, float)
+        Cell lengths in m.
+    solid : object
+        The solid (``persson.solids``), used by :meth:`subsurface_stress`.
+    parameters : mapping
+        Provenance: ``interaction``, ``electroadhesion``, ``hardness`` (Pa or None),
+        ``control`` ("separation" or "pressure"), ``target`` (m or Pa), ``tol``, ``surface``
+        (the surface metadata, seed included) and ``package_version``.
+    """
+
+    separation: np.ndarray
+    contact_pressure: np.ndarray
+    adhesive_stress: np.ndarray
+    displacement: np.ndarray
+    plastic_displacement: np.ndarray
+    contact: np.ndarray
+    plastic: np.ndarray
+    converged: bool
+    n_steps: int
+    residual: float
+    residual_history: np.ndarray
+    force_balance_error: float
+    spectral_bound: float
+    size: tuple[float, float]
+    solid: object
+    parameters: Mapping
+
+    def __post_init__(self):
+        object.__setattr__(self, "parameters", MappingProxyType(dict(self.parameters)))
+        object.__setattr__(self, "size", tuple(float(v) for v in self.size))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Nodes per axis."""
+        return self.separation.shape
+
+    @property
+    def mean_pressure(self) -> float:
+        """External load per nominal area in Pa: ``mean(contact_pressure) - mean(adhesive_stress)``."""
+        return float(np.mean(self.contact_pressure) - np.mean(self.adhesive_stress))
+
+    @property
+    def mean_separation(self) -> float:
+        """Mean interfacial separation ``<u>`` in m (the SI's ``u-bar``)."""
+        return float(np.mean(self.separation))
+
+    @property
+    def area_fraction(self) -> float:
+        """Fraction ``A / A0`` of nodes in contact (see ``contact``)."""
+        return float(np.mean(self.contact))
+
+    @property
+    def plastic_area_fraction(self) -> float:
+        """Fraction of nodes in plastic flow (contact stress at the hardness)."""
+        return float(np.mean(self.plastic))
+
+    def fraction_below(self, separation: float) -> float:
+        """Fraction of nodes with ``u < separation`` (m): an alternative contact criterion."""
+        require_nonnegative("separation", separation, "m")
+        return float(np.mean(self.separation < separation))
+
+    def separation_pdf(self, bins=None) -> FieldHistogram:
+        """Distribution of separations ``P(u)`` (1/m), normalised per nominal area.
+
+        The contact nodes form the delta peak (weight ``area_fraction``, at their mean
+        separation: 0 for the hard wall); the density is a histogram of the other nodes and
+        integrates to ``1 - area_fraction`` (reference sheet 2.2).
+
+        Parameters
+        ----------
+        bins : int or array_like, optional
+            Number of logarithmic bins between the smallest and largest non-contact separation
+            (default 60), or explicit edges in m (nodes outside them are left out).
+        """
+        return _histogram(self.separation, self.contact, bins)
+
+    def stress_pdf(self, bins=None, field: str = "contact") -> FieldHistogram:
+        """Distribution of a stress field (1/Pa), normalised per nominal area.
+
+        Parameters
+        ----------
+        bins : int or array_like, optional
+            Number of logarithmic bins (default 60) or explicit edges in Pa.
+        field : {"contact", "adhesive"}
+            ``"contact"``: the contact pressure ``P(sigma)`` (reference sheet 1.1, SI Fig. S8):
+            histogram over the contact nodes (integrates to ``area_fraction``), delta weight
+            ``1 - area_fraction`` at zero stress.  ``"adhesive"``: the electroadhesive stress
+            (SI Fig. S11): histogram over the non-contact nodes, delta weight ``area_fraction``
+            at the contact value (``sigma_adh(0)`` for the hard wall).
+        """
+        if field == "contact":
+            return _histogram(self.contact_pressure, ~self.contact, bins)
+        if field == "adhesive":
+            if not np.any(self.adhesive_stress > 0):
+                raise ValueError("field='adhesive' needs a state computed with electroadhesion")
+            return _histogram(self.adhesive_stress, self.contact, bins)
+        raise ValueError(f"field must be 'contact' or 'adhesive', got {field!r}")
+
+    def subsurface_stress(self, depth: float) -> np.ndarray:
+        """Normal stress ``sigma_zz`` (Pa, compressive > 0) at a depth below the surface.
+
+        The surface stress ``contact_pressure - adhesive_stress`` is propagated mode by mode with
+        the solid's ``stress_transfer(q, depth)`` (SI eqs. A15-A16; Boussinesq
+        ``(1 + q z) e^{-q z}`` for a half-space); the mean (the nominal load) is transmitted
+        unchanged.
+
+        Parameters
+        ----------
+        depth : float
+            Depth in m (>= 0; within the layers for a solid on a rigid or free base).
+        """
+        require_nonnegative("depth", depth, "m")
+        q = wavevector_magnitudes(self.shape, self.size)
+        nonzero = q > 0
+        transfer = np.ones_like(q)
+        transfer[nonzero] = np.real(self.solid.stress_transfer(q[nonzero], float(depth)))
+        spectrum = fft.rfft2(self.contact_pressure - self.adhesive_stress, workers=-1)
+        spectrum *= transfer
+        return fft.irfft2(spectrum, s=self.shape, workers=-1, overwrite_x=True)
+
+    def save(self, path) -> None:
+        """Write the state to an ``.npz`` file (fields, diagnostics, parameters, version)."""
+        arrays = {}
+        zero_fields = []
+        for name in _FIELD_NAMES:
+            value = getattr(self, name)
+            if value.strides == (0, 0):  # a broadcast zero field: store nothing
+                zero_fields.append(name)
+            else:
+                arrays[name] = value
+        for name in _MASK_NAMES:
+            arrays[name] = getattr(self, name)
+        arrays["residual_history"] = self.residual_history
+        header = {
+            "converged": bool(self.converged),
+            "n_steps": int(self.n_steps),
+            "residual": float(self.residual),
+            "force_balance_error": float(self.force_balance_error),
+            "spectral_bound": float(self.spectral_bound),
+            "size": list(self.size),
+            "shape": list(self.shape),
+            "zero_fields": zero_fields,
+            "solid": _describe(self.solid),
+            "parameters": {key: _describe(value) for key, value in self.parameters.items()},
+        }
+        arrays["header"] = np.array(json.dumps(header))
+        with open(path, "wb") as handle:
+            np.savez(handle, **arrays)
+
+    @classmethod
+    def load(cls, path) -> "ContactState":
+        """Read a state written by :meth:`save`.
+
+        Solids, contact laws and electroadhesion laws from ``persson.solids``,
+        ``persson.electro`` and ``bem.interactions`` are rebuilt as objects; anything else (a
+        plug-in law) comes back as the ``repr`` string it was saved with.
+        """
+        with np.load(path, allow_pickle=False) as data:
+            header = json.loads(str(data["header"]))
+            shape = tuple(header["shape"])
+            fields = {}
+            for name in _FIELD_NAMES:
+                fields[name] = (np.broadcast_to(0.0, shape) if name in header["zero_fields"]
+                                else np.array(data[name]))
+            masks = {name: np.array(data[name]) for name in _MASK_NAMES}
+            history = np.array(data["residual_history"])
+        return cls(
+            **fields, **masks,
+            converged=header["converged"],
+            n_steps=header["n_steps"],
+            residual=header["residual"],
+            residual_history=history,
+            force_balance_error=header["force_balance_error"],
+            spectral_bound=header["spectral_bound"],
+            size=tuple(header["size"]),
+            solid=_rebuild(header["solid"]),
+            parameters={key: _rebuild(value) for key, value in header["parameters"].items()},
+        )
+
+
+def _histogram(values: np.ndarray, in_delta: np.ndarray, bins) -> FieldHistogram:
+    """Log-binned density of ``values`` outside ``in_delta``, per node of the whole grid."""
+    total = values.size
+    outside = values[~in_delta]
+    delta_weight = float(np.count_nonzero(in_delta)) / total
+    delta_location = float(np.mean(values[in_delta])) if delta_weight > 0 else 0.0
+    if bins is None or isinstance(bins, numbers.Integral):
+        count = _DEFAULT_BINS if bins is None else int(bins)
+        if count < 1:
+            raise ValueError(f"bins must be >= 1 or an array of edges, got {bins!r}")
+        positive = outside[outside > 0]
+        if positive.size == 0:
+            return FieldHistogram(np.zeros(0), np.zeros(0), delta_weight, delta_location)
+        low, high = float(positive.min()), float(positive.max())
+        high = high * (1.0 + 1e-12) if high > low else low * 2.0
+        edges = np.geomspace(low, high, count + 1)
+    else:
+        edges = np.asarray(bins, dtype=float)
+        if edges.ndim != 1 or edges.size < 2 or not np.all(np.diff(edges) > 0):
+            raise ValueError("bins must be an int or a 1-D increasing array of >= 2 edges")
+    counts, _ = np.histogram(outside, bins=edges)
+    density = counts / (total * np.diff(edges))
+    return FieldHistogram(edges, density, delta_weight, delta_location)
+
+
+def _describe(value):
+    """JSON-able description of a parameter (dataclasses recursively; others by repr)."""
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        return float(value)
+    if isinstance(value, numbers.Complex):
+        return {"complex": [float(value.real), float(value.imag)]}
+    if isinstance(value, (tuple, list)):
+        return {"tuple": [_describe(item) for item in value]}
+    if isinstance(value, Mapping):
+        return {"mapping": {str(key): _describe(item) for key, item in value.items()}}
+    cls = type(value)
+    if dataclasses.is_dataclass(value) and cls.__module__ in _REBUILDABLE_MODULES:
+        fields = {item.name: _describe(getattr(value, item.name)) for item in dataclasses.fields(value) if item.init}
+        return {"class": f"{cls.__module__}:{cls.__qualname__}", "fields": fields}
+    return {"repr": repr(value)}
+
+
+def _rebuild(description):
+    """Inverse of :func:`_describe` for the known modules."""
+    if not isinstance(description, dict):
+        return description
+    if "complex" in description:
+        real, imag = description["complex"]
+        return complex(real, imag)
+    if "tuple" in description:
+        return tuple(_rebuild(item) for item in description["tuple"])
+    if "mapping" in description:
+        return {key: _rebuild(item) for key, item in description["mapping"].items()}
+    if "class" in description:
+        module_name, _, class_name = description["class"].partition(":")
+        if module_name not in _REBUILDABLE_MODULES:
+            raise ValueError(f"cannot rebuild a {description['class']!r} (not a toolkit class)")
+        cls = getattr(importlib.import_module(module_name), class_name)
+        return cls(**{key: _rebuild(item) for key, item in description["fields"].items()})
+    return description["repr"]

@@ -1,0 +1,167 @@
+"""Benchmark of the RMD solver against the Polonsky-Keer CG reference (hard wall, same surface).
+
+Problem: self-affine surface (H = 0.8, roll-off at L/4, cut-off at half the Nyquist wavevector,
+rms slope 1) on an N x N periodic grid, half-space, nominal pressure ``p0 / (E* h') = 0.05``
+(about 10 % contact), relative tolerance 1e-8.  Each size runs in its own subprocess so that its
+peak resident memory (``resource.getrusage``) is its own.  Per size the child measures, in the
+same process:
+
+* the wall time of one rfft2 + irfft2 pair on the grid (the unit of "step cost");
+* the RMD hard-wall solve under load control (steps, seconds, seconds per step in FFT pairs);
+* optionally the Polonsky-Keer CG reference (iterations, seconds, and the differences of the
+  two solutions: contact area, pressure field, separation field);
+* optionally the Lennard-Jones wall (default parameters, warm-started from the hard-wall state),
+  as a ratio to the hard-wall time.
+
+Usage::
+
+    python benchmarks/bench_rmd.py --sizes 256 512 1024 2048 4096 --cg-max 1024 --lj-max 2048
+
+``OPENBLAS_NUM_THREADS=1`` is set before numpy is imported; the FFTs use all cores (workers=-1).
+The children also run with ``MALLOC_MMAP_THRESHOLD_`` and ``MALLOC_TRIM_THRESHOLD_`` at 1 GiB:
+glibc otherwise serves every array above 32 MiB (from 2048 x 2048 on) with fresh ``mmap`` pages,
+and the page faults of the FFT outputs cost as much as the transforms (``--default-malloc``
+turns this off, for comparison).
+"""
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import resource  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy import fft  # noqa: E402
+
+CELL = 1e-3  # m
+MALLOC_SETTINGS = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
+SOLID_ARGS = (40e6, 0.49)  # Young's modulus (Pa), Poisson ratio: a stratum-corneum-like half-space
+PRESSURE_RATIO = 0.05  # p0 / (E* h')
+TOLERANCE = 1e-8
+SEED = 2018
+
+
+def make_problem(n: int):
+    from bem.surface import random_surface
+    from persson.solids import HalfSpace
+    from persson.spectrum import SelfAffinePSD
+
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * 2 * np.pi / CELL, q_cutoff=n * np.pi / CELL / 2,
+                        q_min=2 * np.pi / CELL, rms_slope=1.0)
+    surface = random_surface(psd, n, CELL, rng=SEED)
+    solid = HalfSpace(*SOLID_ARGS)
+    pressure = PRESSURE_RATIO * solid.reduced_modulus * surface.rms_slope()
+    return surface, solid, pressure
+
+
+def fft_pair_seconds(n: int, repeats: int = 8) -> float:
+    """Median wall time of one rfft2 + irfft2 pair on an n x n grid (workers=-1)."""
+    field = np.random.default_rng(0).standard_normal((n, n))
+    times = []
+    for _ in range(repeats + 1):
+        start = time.perf_counter()
+        spectrum = fft.rfft2(field, workers=-1)
+        fft.irfft2(spectrum, s=field.shape, workers=-1, overwrite_x=True)
+        times.append(time.perf_counter() - start)
+    return float(np.median(times[1:]))
+
+
+def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
+    from bem.interactions import LennardJonesWall
+    from bem.solver import RMDSolver
+
+    surface, solid, pressure = make_problem(n)
+    pair = fft_pair_seconds(n)
+    start = time.perf_counter()
+    state = RMDSolver(surface, solid).solve_pressure(pressure, tol=TOLERANCE)
+    seconds = time.perf_counter() - start
+    result = {
+        "n": n, "steps": state.n_steps, "converged": state.converged, "seconds": seconds,
+        "fft_pair_seconds": pair, "step_cost_pairs": seconds / max(state.n_steps, 1) / pair,
+        "area_fraction": state.area_fraction, "residual": state.residual,
+    }
+    if with_lj:
+        start = time.perf_counter()
+        smooth = RMDSolver(surface, solid, interaction=LennardJonesWall()).solve_pressure(
+            pressure, tol=TOLERANCE, initial=state)
+        result.update(lj_seconds=time.perf_counter() - start, lj_steps=smooth.n_steps,
+                      lj_converged=smooth.converged, lj_area_fraction=smooth.area_fraction)
+    if with_cg:
+        from bem.reference.polonsky_keer import solve_hard_wall
+
+        start = time.perf_counter()
+        reference = solve_hard_wall(surface, solid, pressure, tol=TOLERANCE)
+        result.update(
+            cg_seconds=time.perf_counter() - start, cg_iterations=reference.iterations,
+            cg_converged=reference.converged, cg_area_fraction=reference.area_fraction,
+            pressure_difference=float(np.linalg.norm(state.contact_pressure - reference.pressure)
+                                      / np.linalg.norm(reference.pressure)),
+            gap_difference=float(np.max(np.abs(state.separation - reference.gap)) / surface.rms_height()),
+        )
+    result["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return result
+
+
+def format_table(rows: list[dict]) -> str:
+    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pairs':>10} {'peak MiB':>9} "
+              f"{'CG its':>6} {'CG s':>8} {'CG/RMD':>7} {'dA':>9} {'dp/p':>9} {'du/hrms':>9} "
+              f"{'LJ steps':>8} {'LJ/HW':>6}")
+    lines = [header]
+    for row in rows:
+        cg = (f"{row['cg_iterations']:>6d} {row['cg_seconds']:>8.2f} {row['cg_seconds'] / row['seconds']:>7.2f} "
+              f"{row['area_fraction'] - row['cg_area_fraction']:>9.1e} {row['pressure_difference']:>9.1e} "
+              f"{row['gap_difference']:>9.1e}") if "cg_seconds" in row else f"{'-':>6} {'-':>8} {'-':>7} {'-':>9} {'-':>9} {'-':>9}"
+        lj = (f"{row['lj_steps']:>8d} {row['lj_seconds'] / row['seconds']:>6.2f}"
+              if "lj_seconds" in row else f"{'-':>8} {'-':>6}")
+        lines.append(f"{row['n']:>5d} {row['steps']:>5d} {row['seconds']:>8.2f} {row['fft_pair_seconds'] * 1e3:>8.2f} "
+                     f"{row['step_cost_pairs']:>10.2f} {row['peak_rss_mib']:>9.0f} {cg} {lj}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[256, 512, 1024, 2048],
+                        help="grid sizes N (N x N nodes)")
+    parser.add_argument("--cg-max", type=int, default=1024, help="largest N also solved with Polonsky-Keer CG")
+    parser.add_argument("--lj-max", type=int, default=2048, help="largest N also solved with the LJ wall")
+    parser.add_argument("--json", help="write the rows to this JSON file")
+    parser.add_argument("--default-malloc", action="store_true", help="run the children without MALLOC_SETTINGS")
+    parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--with-cg", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--with-lj", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    if args.child is not None:
+        print(json.dumps(run_child(args.child, args.with_cg, args.with_lj)))
+        return 0
+    rows = []
+    for n in args.sizes:
+        command = [sys.executable, os.path.abspath(__file__), "--child", str(n)]
+        if n <= args.cg_max:
+            command.append("--with-cg")
+        if n <= args.lj_max:
+            command.append("--with-lj")
+        environment = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+        if not args.default_malloc:
+            environment.update(MALLOC_SETTINGS)
+        completed = subprocess.run(command, capture_output=True, text=True, env=environment)
+        if completed.returncode != 0:
+            print(completed.stderr, file=sys.stderr)
+            return completed.returncode
+        rows.append(json.loads(completed.stdout.strip().splitlines()[-1]))
+        print(format_table(rows[-1:]).splitlines()[-1] if len(rows) > 1 else format_table(rows), flush=True)
+    print()
+    print(format_table(rows))
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump(rows, handle, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,233 @@
+"""Agreement of the mean field and the BEM at V0 = 0, 100 and 400 V: a table and a chart of the ratios.
+
+For each SI voltage the table compares the Persson mean field and the BEM/RMD for the *same*
+inputs, those of Fig. S11 (:mod:`compare.figures.s11_bem_maps`, whose docstring describes them):
+the calibrated spectrum as the BEM grid carries it, the layered finger skin, ``p0 = 15.5 kPa``
+(BEM under load control, hard wall), and the dc electroadhesion of SI eq. A5 (factor 1/2,
+``h0 = 0.2 um``) in both.  (Figs. S6-S10 compare the two at 0 and 100 V with the period-averaged
+factor 1/4 of SI eq. B4 instead; their ``weights`` tables hold those numbers.)
+
+Columns of the table (one row per voltage), ratios are BEM / mean field:
+
+* ``voltage_v``, ``electroadhesion_mode`` ("dc");
+* ``area_fraction_theory``, ``area_fraction_bem``, ``area_fraction_ratio``: ``A/A0``;
+* ``mean_separation_theory_m``, ``mean_separation_bem_m``, ``mean_separation_ratio``: ``<u>``;
+* ``effective_pressure_theory_pa``, ``effective_pressure_bem_pa``, ``effective_pressure_ratio``: the
+  mean field's ``p_eff = p0 + <sigma_adh>``; for the BEM the mean contact pressure per nominal
+  area, ``<sigma_c> = p0 + <sigma_adh>`` under load control;
+* ``separation_ks_distance``: the Kolmogorov-Smirnov distance between the separation densities'
+  continuous parts, ``sup_u |F_BEM(u) - F_MF(u)|`` of the CDFs conditional on ``u > 0``
+  (:func:`ks_distance`, :func:`conditional_separation_cdf`);
+* ``bem_free_nodes`` (nodes with ``u > 0``, all realisations), ``bem_converged``;
+* ``rms_height_theory_m``, ``rms_height_bem_m``, ``rms_slope_theory``, ``rms_slope_bem``: the
+  statistics of the spectrum and of the BEM surfaces (:func:`compare.figures.s11_bem_maps.surface_statistics`:
+  the same spectrum, but the lattice of a cell of one longest wavelength carries a larger rms
+  height, 1.31 um against 1 um; the rms slopes agree);
+* ``realisations``, ``grid_nodes``.
+
+The table is the figure's data table ``table`` (``data/agreement_table.csv``) and is also written
+by :func:`plot` as ``agreement.csv`` and ``agreement.md`` into ``config.output_dir``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from compare.config import RunConfig
+from compare.figures import densities, s11_bem_maps
+from compare.style import REFERENCE, VOLTAGE_COLORS, figure
+from persson import presets
+from persson.separation import SeparationDistribution
+
+FIGURE_ID = "agreement"
+TITLE = "Mean field against BEM at 0, 100 and 400 V: area, mean separation, effective pressure, KS distance"
+
+VOLTAGES = presets.SI_VOLTAGES
+"""Voltage amplitudes in V of the table (0, 100, 400 V) [SI]."""
+
+CDF_GRID_POINTS = 4000
+"""Log-spaced nodes on which the mean-field CDF is evaluated exactly and then interpolated in ``ln u``
+(:func:`conditional_separation_cdf`); the interpolation error is below 1e-5, far below any distance reported."""
+
+QUANTITIES = (("area_fraction", "$A/A_0$", "o"), ("mean_separation", "$\\bar u$", "s"),
+              ("effective_pressure", "$p_\\mathrm{eff}$", "^"))
+"""The compared quantities: column stem, legend label, marker."""
+
+PARAMETERS = {**s11_bem_maps.PARAMETERS, "voltages_v": VOLTAGES, "cdf_grid_points": CDF_GRID_POINTS}
+"""Everything the table depends on (the cache key): the inputs of Fig. S11 and the voltages."""
+
+CAPTION = (
+    "Ratios BEM / Persson mean field of the contact area A/A0, the mean separation and the effective pressure "
+    "(mean field p_eff = p0 + <sigma_adh>; BEM mean contact pressure), and the Kolmogorov-Smirnov distance of the "
+    "separation densities (continuous parts, CDFs conditional on u > 0), at V0 = 0, 100 and 400 V. Both with the "
+    "dc stress eps0 V0^2/(2 (u + h0)^2) of SI eq. A5 (h0 = "
+    f"{presets.SI_H0 * 1e6:g} um), p0 = {presets.NOMINAL_PRESSURE / 1e3:g} kPa, layered finger skin (E_SC = "
+    f"{presets.STRATUM_CORNEUM_MODULUS / 1e6:g} MPa), calibrated spectrum (H = 0.8, q0 = 2 pi/100 um, q1 = 1e7 1/m, "
+    "h_rms = 1 um); BEM hard wall, load control, cell 100 um, quick mode "
+    f"{s11_bem_maps.RESOLUTIONS['quick'].grid_nodes}^2 nodes and {s11_bem_maps.RESOLUTIONS['quick'].realisations} "
+    f"realisations, full mode {s11_bem_maps.RESOLUTIONS['full'].grid_nodes}^2 and "
+    f"{s11_bem_maps.RESOLUTIONS['full'].realisations}. The table (agreement.csv / agreement.md) also gives the rms "
+    "height and slope of the spectrum and of the BEM surfaces: the lattice of one longest wavelength carries a larger "
+    "rms height than the spectrum's integral, the rms slopes agree.")
+
+
+# --- distance between the separation densities ------------------------------------------------
+
+def conditional_separation_cdf(distribution: SeparationDistribution, separations) -> np.ndarray:
+    """The mean field's CDF of the separation conditional on ``u > 0``, at ``separations`` (m).
+
+    ``F(u) = W(u) / W(inf)`` with ``W(u)`` the continuous weight of ``P_u`` on ``(0, u]``
+    (:func:`compare.figures.densities.continuous_weight_below`, exact for the folded normals).
+    ``W`` is evaluated exactly on :data:`CDF_GRID_POINTS` log-spaced nodes spanning the
+    separations and interpolated linearly in ``ln u`` (``F`` is smooth on that scale).
+
+    Parameters
+    ----------
+    distribution : persson.separation.SeparationDistribution
+        The mean field's ``P_u`` (with a continuous part of positive weight).
+    separations : array_like
+        Separations in m (> 0).
+    """
+    separations = np.asarray(separations, dtype=float)
+    if separations.size == 0 or not np.all(np.isfinite(separations)) or not np.all(separations > 0):
+        raise ValueError("separations must be a non-empty array of finite separations > 0 (m)")
+    total = distribution.continuous_weight
+    if not total > 0:
+        raise ValueError("distribution must have a continuous part of positive weight")
+    low, high = float(separations.min()), float(separations.max())
+    nodes = np.geomspace(low, high, CDF_GRID_POINTS) if high > low else np.array([low])
+    weights = np.array([densities.continuous_weight_below(distribution, u) for u in nodes]) / total
+    if nodes.size == 1:
+        return np.full(separations.shape, weights[0])
+    return np.interp(np.log(separations), np.log(nodes), weights)
+
+
+def ks_distance(samples, cdf_values) -> float:
+    """Kolmogorov-Smirnov distance ``sup_x |F_n(x) - F(x)|`` of an empirical CDF from a continuous CDF.
+
+    ``F_n`` jumps at the samples; the supremum is reached at a jump, either just after it
+    (``F_n(x+) - F(x)``) or just before (``F(x) - F_n(x-)``); tied samples jump together.
+
+    Parameters
+    ----------
+    samples : array_like
+        The sample, sorted in increasing order (any unit).
+    cdf_values : array_like
+        ``F`` at each sample (same shape, in [0, 1]).
+    """
+    samples = np.asarray(samples, dtype=float)
+    cdf_values = np.asarray(cdf_values, dtype=float)
+    if samples.ndim != 1 or samples.size == 0 or samples.shape != cdf_values.shape:
+        raise ValueError("samples and cdf_values must be 1-D arrays of the same, non-zero length")
+    if np.any(np.diff(samples) < 0):
+        raise ValueError("samples must be sorted in increasing order")
+    if not np.all((cdf_values >= 0) & (cdf_values <= 1)):
+        raise ValueError("cdf_values must lie in [0, 1]")
+    count = samples.size
+    after = np.searchsorted(samples, samples, side="right") / count
+    before = np.searchsorted(samples, samples, side="left") / count
+    return float(max(np.max(after - cdf_values), np.max(cdf_values - before)))
+
+
+# --- the table ---------------------------------------------------------------------------------
+
+def comparison_row(voltage: float, solution, bem: dict) -> dict:
+    """One row of the table from the mean-field solution and the pooled BEM (``s11_bem_maps.pooled``)."""
+    gaps = bem["gaps"][bem["gaps"] > 0]
+    row = {"voltage_v": float(voltage), "electroadhesion_mode": s11_bem_maps.ELECTROADHESION_MODE}
+    pairs = {"area_fraction": (solution.area_fraction, bem["area_fraction"]),
+             "mean_separation": (solution.mean_separation, bem["mean_separation_m"]),
+             "effective_pressure": (solution.effective_pressure, bem["mean_contact_pressure_pa"])}
+    units = {"area_fraction": "", "mean_separation": "_m", "effective_pressure": "_pa"}
+    for name, (theory, simulation) in pairs.items():
+        row[f"{name}_theory{units[name]}"] = float(theory)
+        row[f"{name}_bem{units[name]}"] = float(simulation)
+        row[f"{name}_ratio"] = float(simulation / theory)
+    cdf = conditional_separation_cdf(solution.separation_distribution, gaps)
+    row["separation_ks_distance"] = ks_distance(gaps, cdf)
+    row["bem_free_nodes"] = int(gaps.size)
+    row["bem_converged"] = bool(bem["converged"])
+    return row
+
+
+def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
+    """The mean field and the BEM ensemble (the surfaces of Fig. S11) at each voltage, one row per voltage."""
+    resolution = config.select(**s11_bem_maps.RESOLUTIONS)
+    model = s11_bem_maps.mean_field(resolution)
+    task = s11_bem_maps.make_task(config, resolution, VOLTAGES, None)
+    realisations = s11_bem_maps.run_bem(config, task, resolution.realisations)
+    statistics = s11_bem_maps.surface_statistics(realisations, resolution)
+    surfaces = {f"{name}_{source}{unit}": statistics[label][f"{name}{unit}"]
+                for name, unit in (("rms_height", "_m"), ("rms_slope", ""))
+                for source, label in (("theory", "mean field"), ("bem", "BEM"))}
+    rows = []
+    for voltage in VOLTAGES:
+        solution = model.solve(presets.NOMINAL_PRESSURE, s11_bem_maps.electroadhesion(voltage))
+        row = comparison_row(voltage, solution, s11_bem_maps.pooled(realisations, voltage))
+        rows.append({**row, **surfaces, "realisations": resolution.realisations, "grid_nodes": resolution.grid_nodes})
+    return {"table": pd.DataFrame(rows)}
+
+
+def markdown_table(table: pd.DataFrame) -> str:
+    """``table`` as a GitHub-flavoured Markdown table (numbers to 4 significant digits)."""
+    def cell(value) -> str:
+        if isinstance(value, (bool, np.bool_)):
+            return str(bool(value))
+        if isinstance(value, (int, np.integer)):
+            return str(int(value))
+        if isinstance(value, (float, np.floating)):
+            return f"{value:.4g}"
+        return str(value)
+
+    lines = ["| " + " | ".join(table.columns) + " |", "|" + "|".join("---" for _ in table.columns) + "|"]
+    lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in table.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
+def write_table(table: pd.DataFrame, output_dir: Path) -> tuple[Path, Path]:
+    """Write ``agreement.csv`` (plain CSV, full precision) and ``agreement.md`` into ``output_dir``."""
+    output_dir = Path(output_dir)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    csv, markdown = output_dir / "agreement.csv", output_dir / "agreement.md"
+    table.to_csv(csv, index=False)
+    markdown.write_text(markdown_table(table))
+    return csv, markdown
+
+
+# --- drawing -----------------------------------------------------------------------------------
+
+def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
+    """Write the table files; draw the ratios (log axis) and the KS distance against the voltage."""
+    table = data["table"]
+    write_table(table, config.output_dir)
+    fig = figure("double", aspect=0.36)
+    ratios, distance = fig.subplots(1, 2, width_ratios=(1.6, 1.0))
+    positions = np.arange(len(table))
+    offsets = np.linspace(-0.15, 0.15, len(QUANTITIES))
+    colours = [VOLTAGE_COLORS[v] for v in table.voltage_v]
+    for (name, label, marker), offset in zip(QUANTITIES, offsets):
+        ratios.scatter(positions + offset, table[f"{name}_ratio"], marker=marker, s=22, facecolors="none",
+                       edgecolors=colours, linewidths=1.0)
+    legend = [Line2D([], [], linestyle="none", marker=marker, markersize=5, markerfacecolor="none", color="0.2",
+                     label=label) for _, label, marker in QUANTITIES]
+    ratios.axhline(1.0, **REFERENCE)
+    ratios.set_yscale("log")
+    ratios.set_ylabel("BEM / mean field")
+    ratios.legend(handles=legend, loc="upper left", ncols=len(QUANTITIES))
+    top = float(np.max(table[[f"{name}_ratio" for name, _, _ in QUANTITIES]].to_numpy()))
+    bottom = float(np.min(table[[f"{name}_ratio" for name, _, _ in QUANTITIES]].to_numpy()))
+    ratios.set_ylim(min(bottom, 1.0) / 2.0, max(top, 1.0) * 30.0)
+    distance.bar(positions, table.separation_ks_distance, width=0.5,
+                 color=[VOLTAGE_COLORS[v] for v in table.voltage_v])
+    distance.set_ylim(0.0, 1.0)
+    distance.set_ylabel("KS distance of $P_u$ ($u > 0$)")
+    for ax in (ratios, distance):
+        ax.set_xticks(positions, [f"{v:g}" for v in table.voltage_v])
+        ax.set_xlim(-0.5, len(table) - 0.5)
+        ax.set_xlabel("voltage amplitude $V_0$ (V)")
+        ax.minorticks_off()
+    return fig

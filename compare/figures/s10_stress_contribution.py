@@ -1,0 +1,31 @@
+"""SI Fig. S10: the SI's S(x) = ln(10) sigma^2 P_sigma(sigma), x = log10 sigma, at 100 V, mean field and BEM.
+
+``S dx`` is the contribution to the mean attraction of the stresses between ``x`` and ``x + dx``;
+the BEM value per bin is the stress summed over the grid points in the bin per (grid points x bin
+width in x), so that its integral is the mean attraction out of contact.  The computation is
+shared with Figs. S6-S9 (:mod:`compare.figures.densities`).
+"""
+from __future__ import annotations
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from compare.config import RunConfig
+from compare.figures import densities
+
+FIGURE_ID = "S10"
+TITLE = "Contribution S of each stress decade to the mean attraction (SI Fig. S10)"
+CAPTION = densities.caption("log10 S against x = log10 sigma, with S(x) = ln(10) sigma^2 P_sigma(sigma) the "
+                            "contribution of the stresses near sigma to the mean attraction, at V0 = 100 V (SI Fig. "
+                            "S10); dashed: sigma_max = eps0 V0^2/(4 h0^2). The contact area adds A/A0 sigma_max.")
+PARAMETERS = densities.PARAMETERS
+
+
+def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
+    """The shared tables of S(x)."""
+    return densities.figure_tables(config, "contribution")
+
+
+def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
+    """log10 S against log10 sigma with the dashed line at log10 sigma_max."""
+    return densities.plot_density(data, "contribution")

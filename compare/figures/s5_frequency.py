@@ -1,0 +1,143 @@
+"""SI Fig. S5: ratio A_on/A_off of the contact areas with and without electroadhesion against frequency.
+
+Persson mean field with electroadhesion (reference sheet 3.2) and the frequency model of sheet 3.4:
+the touchscreen insulator (``persson.presets.touchscreen_insulator``, relative permittivity 4 or 8
+as in the SI) in series with a conducting stratum corneum (``stratum_corneum_dielectric``), so that
+the electrical thickness ``h0(omega) = d1/eps1 + d_SC/eps~_SC(omega)`` steps up from ``d1/eps1``
+(charges reach the outer SC surface) to ``d1/eps1 + d_SC/eps_SC`` (they cannot cross the SC within
+a period) around the SC's relaxation frequency ``f_c = sigma_SC / (2 pi eps0 eps_SC)``.  Drive
+``V0 cos(omega t)`` with ``V0 = 100 V``; finger ``persson.presets.finger_skin()`` with
+``E_SC = 40 MPa``; spectrum ``persson.presets.calibrated_psd()``; ``p0 = 15.5 kPa``.
+
+Two averaging routes (``persson.meanfield.ROUTES``): the period-averaged Maxwell stress (SI eq. B4)
+enters the contact mechanics ("stress-averaged", the SI's; solid lines), or the quasi-static area
+under the instantaneous stress is averaged over a period ("area-averaged"; dashed).
+
+Tables
+------
+``frequency``: one row per (permittivity, route, frequency): ``insulator_permittivity`` (eps1),
+``route``, ``frequency_hz`` (Hz), ``area_ratio`` (A_on/A_off), ``area_fraction_on``,
+``area_fraction_off`` (A/A0), ``effective_pressure_pa`` (p_eff, period mean for the area-averaged
+route, Pa), ``h0_real_m``, ``h0_imag_m`` (complex h0, m).
+``crossover``: ``crossover_frequency_hz`` of the stratum corneum (Hz).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from matplotlib import ticker
+from matplotlib.figure import Figure
+
+from compare.config import RunConfig, open_executor
+from compare.style import REFERENCE, THEORY, figure
+from persson import presets
+from persson.contact import DEFAULT_CORRECTION, DEFAULT_GAMMA
+from persson.electro import crossover_frequency
+from persson.meanfield import ROUTES, MeanField
+
+FIGURE_ID = "S5"
+TITLE = "A_on/A_off against the drive frequency (SI Fig. S5)"
+
+VOLTAGE = 100.0
+"""Drive amplitude V0 in V (reference sheet 4.2: the voltage of Figs. S6-S10)."""
+
+PERMITTIVITIES = (4.0, 8.0)
+"""Relative permittivities of the touchscreen insulator [SI, Fig. S5 text]."""
+
+FREQUENCY_RANGE = (1e-1, 1e6)
+"""Drive frequencies in Hz: from well below to well above f_c (about 180 Hz), so that both static
+limits are reached."""
+
+_COLORS = dict(zip(PERMITTIVITIES, ("tab:blue", "tab:green")))
+_STYLES = dict(zip(ROUTES, ("-", "--")))
+_SC = presets.stratum_corneum_dielectric()
+_RATIO_TICKS = (1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+
+CAPTION = (f"Ratio A_on/A_off of the relative contact areas with and without electroadhesion against the "
+           f"drive frequency f of V0 cos(2 pi f t), V0 = {VOLTAGE:g} V, for insulator permittivities "
+           f"eps1 = {PERMITTIVITIES[0]:g} and {PERMITTIVITIES[1]:g} (insulator thickness "
+           f"{presets.INSULATOR_THICKNESS * 1e6:g} um) in series with a conducting stratum corneum "
+           f"({_SC.thickness * 1e6:g} um, eps = {_SC.permittivity:g}, sigma = {_SC.conductivity:g} S/m); "
+           "the dotted line marks its relaxation frequency f_c = sigma/(2 pi eps0 eps). Persson mean field "
+           f"(small-contact correction {DEFAULT_CORRECTION}, gamma = {DEFAULT_GAMMA:g}) at "
+           f"p0 = {presets.NOMINAL_PRESSURE / 1e3:g} kPa, layered finger skin (E_SC = "
+           f"{presets.STRATUM_CORNEUM_MODULUS / 1e6:g} MPa), calibrated spectrum (H = 0.8, q0 = 2 pi/100 um, "
+           "q1 = 1e7 1/m, h_rms = 1 um). Solid: period-averaged stress eps0 V0^2/(4 |u + h0|^2) (SI B4, the "
+           "SI's route); dashed: quasi-static area under the instantaneous stress, averaged over a period "
+           "(its midpoint rule over the drive phase is given in the data header). The electrical model and the "
+           "SC data are reconstructions (reference sheet 3.4); the numbers are not the paper's.")
+
+PARAMETERS = {"voltage_v": VOLTAGE, "permittivities": PERMITTIVITIES, "frequency_range_hz": FREQUENCY_RANGE,
+              "pressure_pa": presets.NOMINAL_PRESSURE, "psd": presets.calibrated_psd(),
+              "solid": presets.finger_skin(), "insulator_thickness_m": presets.INSULATOR_THICKNESS,
+              "stratum_corneum": _SC, "correction": DEFAULT_CORRECTION, "gamma": DEFAULT_GAMMA}
+
+
+def frequency_curve(permittivity: float, route: str, frequencies: np.ndarray, phases: int,
+                    q_points: int) -> pd.DataFrame:
+    """One curve A_on/A_off(f) of the figure (a module-level function: it runs in worker processes).
+
+    Parameters
+    ----------
+    permittivity : float
+        Relative permittivity of the insulator.
+    route : {"stress-averaged", "area-averaged"}
+        Averaging route (``persson.meanfield.MeanField.frequency_sweep``).
+    frequencies : numpy.ndarray
+        Drive frequencies in Hz.
+    phases : int
+        Drive phases per half period of the area-averaged route.
+    q_points : int
+        q nodes of the mean field.
+    """
+    model = MeanField(presets.calibrated_psd(), presets.finger_skin(), q_points=q_points)
+    law = presets.frequency_electroadhesion(VOLTAGE, permittivity)
+    curve = model.frequency_sweep(presets.NOMINAL_PRESSURE, frequencies, law, route=route, phases=phases)
+    curve.insert(0, "route", route)
+    curve.insert(0, "insulator_permittivity", float(permittivity))
+    return curve
+
+
+def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
+    """The four curves (4 / 22 / 57 frequencies; 4 / 8 / 32 phases; 100 / 200 / 400 q nodes).
+
+    Measured convergence: the area-averaged route (a midpoint rule over the drive phase) at 1 Hz and
+    eps1 = 4 changes by 2e-8 relative between 8 and 64 phases, at eps1 = 8 (where the instantaneous
+    stress jumps to a higher branch near its peak) by 2e-3; 200 instead of 400 q nodes change the
+    area-averaged ratio at eps1 = 8 by 5e-4 relative (1 Hz) and 5e-5 (200 Hz).
+    """
+    frequencies = np.geomspace(*FREQUENCY_RANGE, config.select(tiny=4, quick=22, full=57))
+    phases = config.select(tiny=4, quick=8, full=32)
+    q_points = config.select(tiny=100, quick=200, full=400)
+    with open_executor(config) as executor:
+        futures = [executor.submit(frequency_curve, permittivity, route, frequencies, phases, q_points)
+                   for permittivity in PERMITTIVITIES for route in ROUTES]
+        table = pd.concat([future.result() for future in futures], ignore_index=True)
+    table.attrs["units"] = ("insulator_permittivity: 1; frequency_hz: Hz; area_ratio: 1; area_fraction_on: 1; "
+                            "area_fraction_off: 1; effective_pressure_pa: Pa; h0_real_m: m; h0_imag_m: m")
+    table.attrs["area_averaged_phases_per_half_period"] = phases
+    crossover = pd.DataFrame({"crossover_frequency_hz": [crossover_frequency(_SC)]})
+    crossover.attrs["units"] = "crossover_frequency_hz: Hz"
+    return {"frequency": table, "crossover": crossover}
+
+
+def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
+    """A_on/A_off (log) against f (log): colour = permittivity, line style = averaging route."""
+    table = data["frequency"]
+    fig = figure("single", aspect=0.8)
+    ax = fig.subplots()
+    for (permittivity, route), rows in table.groupby(["insulator_permittivity", "route"], sort=False):
+        ax.plot(rows.frequency_hz, rows.area_ratio, **{**THEORY, "linestyle": _STYLES[route]},
+                color=_COLORS[permittivity], label=f"$\\varepsilon_1$ = {permittivity:g}, {route}")
+    ax.axvline(float(data["crossover"].crossover_frequency_hz.iloc[0]), **{**REFERENCE, "linestyle": ":"},
+               label="$f_c$ of the stratum corneum")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(table.frequency_hz.min(), table.frequency_hz.max())
+    ax.set_xlabel("drive frequency $f$ (Hz)")
+    ax.set_ylabel("$A_\\mathrm{on}/A_\\mathrm{off}$")
+    ax.yaxis.set_major_locator(ticker.FixedLocator(_RATIO_TICKS))
+    ax.yaxis.set_major_formatter(ticker.StrMethodFormatter("{x:g}"))
+    ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+    ax.legend(loc="upper right", fontsize=6.0)
+    return fig

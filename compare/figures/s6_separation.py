@@ -1,0 +1,28 @@
+"""SI Fig. S6: density of the interfacial separation P_u(u) at 0 and 100 V, mean field and BEM.
+
+The computation is shared with Figs. S7-S10 (:mod:`compare.figures.densities`, whose docstring
+describes the inputs, the normalisation and the tables ``theory``, ``bem``, ``weights``).
+"""
+from __future__ import annotations
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from compare.config import RunConfig
+from compare.figures import densities
+
+FIGURE_ID = "S6"
+TITLE = "Density of the interfacial separation P_u(u) (SI Fig. S6)"
+CAPTION = densities.caption("Continuous part of the density P_u(u) of the interfacial separation, log-log, at "
+                            "V0 = 0 and 100 V (SI Fig. S6).")
+PARAMETERS = densities.PARAMETERS
+
+
+def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
+    """The shared tables of the separation density."""
+    return densities.figure_tables(config, "separation")
+
+
+def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
+    """Log-log P_u(u): lines mean field, circles BEM."""
+    return densities.plot_density(data, "separation")

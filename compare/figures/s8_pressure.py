@@ -1,0 +1,31 @@
+"""SI Fig. S8: density of the contact pressure in the area of real contact, mean field and BEM.
+
+Drawn normalised in the contact area, ``P_p(p)/(A/A0)`` (integrates to 1; the SI's figure does not
+say which normalisation it shows, reference sheet 1.1); the ``theory`` and ``bem`` tables also hold
+the density per nominal area (``pdf_per_pa``, integrating to A/A0).  The computation is shared with
+Figs. S6, S7, S9, S10 (:mod:`compare.figures.densities`).
+"""
+from __future__ import annotations
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from compare.config import RunConfig
+from compare.figures import densities
+
+FIGURE_ID = "S8"
+TITLE = "Density of the contact pressure P_p(p) (SI Fig. S8)"
+CAPTION = densities.caption("Density of the contact pressure in the area of real contact, normalised in that "
+                            "area, P_p(p)/(A/A0) (integrates to 1; the per-nominal-area density P_p, integrating "
+                            "to A/A0, is in the tables), at V0 = 0 and 100 V (SI Fig. S8 shows 100 V).")
+PARAMETERS = densities.PARAMETERS
+
+
+def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
+    """The shared tables of the contact-pressure density."""
+    return densities.figure_tables(config, "pressure")
+
+
+def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
+    """Linear P_p(p)/(A/A0): lines mean field, circles BEM."""
+    return densities.plot_density(data, "pressure")

@@ -1,0 +1,400 @@
+"""Tests of the RMD boundary-element solver core (bem.kernel, bem.interactions, bem.solver, bem.state).
+
+Each physics check compares against something the solver does not compute itself: closed forms
+(uniform states, the full-contact sinusoid, Boussinesq decay), limits (zero voltage, large
+hardness, vanishing Lennard-Jones range), a second control mode or a second contact law.
+The Westergaard, Hertz, coated-sphere and Polonsky-Keer validations live in
+tests/test_bem_validation.py.
+"""
+import itertools
+import logging
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+import persson
+from bem.interactions import InteractionLaw, LennardJonesWall
+from bem.kernel import SpectralKernel
+from bem.solver import RMDSolver
+from bem.state import ContactState, ConvergenceError, ConvergenceWarning
+from bem.surface import Surface, random_surface, sinusoid
+from persson.electro import Electroadhesion
+from persson.solids import HalfSpace
+from persson.spectrum import SelfAffinePSD
+
+SKIN = HalfSpace(40e6, 0.49)
+E_STAR = SKIN.reduced_modulus
+CELL = 1e-3
+N = 64
+
+
+@pytest.fixture(scope="module")
+def rough():
+    """64 x 64 self-affine surface, rms slope 0.5, seed 7."""
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / CELL, q_cutoff=N * np.pi / CELL / 2,
+                        q_min=2 * np.pi / CELL, rms_slope=0.5)
+    return random_surface(psd, N, CELL, rng=7)
+
+
+@pytest.fixture(scope="module")
+def load(rough):
+    """p0 / (E* h') = 0.05: about 10 % contact."""
+    return 0.05 * E_STAR * rough.rms_slope()
+
+
+@pytest.fixture(scope="module")
+def hard_wall(rough, load):
+    state = RMDSolver(rough, SKIN).solve_pressure(load)
+    assert state.converged
+    return state
+
+
+def flat_surface(n=16):
+    return Surface(np.zeros((n, n)), CELL, {"generator": "flat"})
+
+
+# --- kernel ---------------------------------------------------------------------------------
+
+def test_kernel_cosine_stress_gives_half_space_displacement():
+    """A cosine stress s cos(q x) displaces a half-space by 2 s / (q E*) cos(q x) (SI A3, A14)."""
+    kernel = SpectralKernel.from_solid(SKIN, (32, 8), (CELL, CELL / 4))
+    x = np.arange(32)[:, None] * CELL / 32 * np.ones((1, 8))
+    q = 2 * np.pi * 3 / CELL
+    stress = 1e5 + 2e4 * np.cos(q * x)
+    displacement = kernel.displacement(stress)
+    np.testing.assert_allclose(displacement, 2 * 2e4 / (q * E_STAR) * np.cos(q * x), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(kernel.stress(displacement), stress - 1e5, rtol=0, atol=1e-9)
+
+
+# --- force balance and the two control modes ------------------------------------------------
+
+def test_load_control_balances_contact_and_adhesion(rough, load):
+    electro = Electroadhesion(voltage=200.0, h0=0.2e-6, mode="dc")
+    state = RMDSolver(rough, SKIN, electroadhesion=electro).solve_pressure(load)
+    assert state.converged and state.force_balance_error < 1e-8
+    external = np.mean(state.contact_pressure) - np.mean(state.adhesive_stress)
+    assert external == pytest.approx(load, rel=1e-7)
+    assert np.mean(state.adhesive_stress) > 0
+    in_contact = state.contact
+    np.testing.assert_allclose(state.adhesive_stress[in_contact], electro.max_stress, rtol=1e-12)
+
+
+def test_displacement_control_reproduces_load_control(rough, hard_wall):
+    state = RMDSolver(rough, SKIN).solve(hard_wall.mean_separation)
+    assert state.converged
+    assert state.mean_separation == pytest.approx(hard_wall.mean_separation, rel=1e-10)
+    assert state.mean_pressure == pytest.approx(hard_wall.mean_pressure, rel=1e-6)
+    assert np.array_equal(state.contact, hard_wall.contact)
+    assert np.all(state.separation >= 0)
+    assert np.all(state.separation[state.contact] == 0)
+
+
+def test_zero_voltage_is_exactly_adhesionless(rough, load, hard_wall):
+    state = RMDSolver(rough, SKIN, electroadhesion=Electroadhesion(voltage=0.0, h0=0.2e-6)).solve_pressure(load)
+    assert np.all(state.adhesive_stress == 0)
+    assert np.array_equal(state.contact_pressure, hard_wall.contact_pressure)
+    assert np.array_equal(state.separation, hard_wall.separation)
+
+
+def test_attraction_increases_area_at_fixed_load(rough, load, hard_wall):
+    electro = Electroadhesion(voltage=200.0, h0=0.2e-6, mode="dc")  # sigma(0) = 4.4 MPa, 1/3 of p0 / (A/A0)
+    state = RMDSolver(rough, SKIN, electroadhesion=electro).solve_pressure(load)
+    assert state.converged
+    assert state.area_fraction > hard_wall.area_fraction * 1.05  # measured: 0.1184 against 0.1091
+
+
+# --- plasticity -----------------------------------------------------------------------------
+
+def test_plasticity_caps_stress_and_grows_with_load(rough, load, hard_wall):
+    hardness = 2.0 * np.mean(hard_wall.contact_pressure[hard_wall.contact])
+    solver = RMDSolver(rough, SKIN, hardness=hardness)
+    states = [solver.solve_pressure(factor * load) for factor in (1.0, 2.0)]
+    fractions = []
+    for factor, state in zip((1.0, 2.0), states):
+        assert state.converged
+        assert state.contact_pressure.max() <= hardness * (1 + 1e-12)
+        assert state.mean_pressure == pytest.approx(factor * load, rel=1e-7)
+        assert np.all(state.plastic_displacement >= 0)
+        assert np.all(state.separation[state.plastic] == 0)
+        np.testing.assert_array_equal(state.contact_pressure[state.plastic], hardness)
+        assert np.all(state.plastic_displacement[~state.plastic] == 0)  # no earlier plastic history
+        fractions.append(state.plastic_area_fraction)
+    assert 0 < fractions[0] < fractions[1]
+
+
+def test_plasticity_agrees_between_hard_wall_and_stiff_lennard_jones(rough, load, hard_wall):
+    """Second contact law: the LJ wall with the same hardness yields the same plastic nodes."""
+    hardness = 2.0 * np.mean(hard_wall.contact_pressure[hard_wall.contact])
+    rigid = RMDSolver(rough, SKIN, hardness=hardness).solve_pressure(load)
+    smooth = RMDSolver(rough, SKIN, interaction=LennardJonesWall(range=1e-9), hardness=hardness).solve_pressure(load)
+    assert smooth.converged and smooth.contact_pressure.max() <= hardness * (1 + 1e-12)
+    assert abs(np.count_nonzero(smooth.plastic) - np.count_nonzero(rigid.plastic)) <= 2
+    scale = rigid.plastic_displacement.max()
+    assert np.max(np.abs(smooth.plastic_displacement - rigid.plastic_displacement)) < 0.05 * scale
+
+
+def test_plastic_displacement_is_irreversible(rough, load, hard_wall):
+    hardness = 2.0 * np.mean(hard_wall.contact_pressure[hard_wall.contact])
+    solver = RMDSolver(rough, SKIN, hardness=hardness)
+    loaded = solver.solve_pressure(2 * load)
+    unloaded = solver.solve_pressure(load, initial=loaded)
+    assert unloaded.converged
+    assert np.all(unloaded.plastic_displacement >= loaded.plastic_displacement)
+    assert unloaded.plastic_area_fraction < loaded.plastic_area_fraction
+    assert unloaded.contact_pressure.max() <= hardness * (1 + 1e-12)
+
+
+def test_hardness_above_peak_pressure_changes_nothing(rough, load, hard_wall):
+    state = RMDSolver(rough, SKIN, hardness=2 * hard_wall.contact_pressure.max()).solve_pressure(load)
+    assert state.plastic_area_fraction == 0
+    np.testing.assert_allclose(state.contact_pressure, hard_wall.contact_pressure, rtol=0,
+                               atol=1e-9 * hard_wall.contact_pressure.max())
+
+
+# --- Lennard-Jones wall ---------------------------------------------------------------------
+
+def test_lennard_jones_converges_to_hard_wall_as_range_halves(rough, load, hard_wall):
+    errors, offsets = [], []
+    for contact_range in (8e-9, 4e-9, 2e-9):
+        state = RMDSolver(rough, SKIN, interaction=LennardJonesWall(range=contact_range)).solve_pressure(
+            load, initial=hard_wall)
+        assert state.converged
+        errors.append(np.linalg.norm(state.contact_pressure - hard_wall.contact_pressure)
+                      / np.linalg.norm(hard_wall.contact_pressure))
+        offsets.append(state.mean_separation - hard_wall.mean_separation)
+    assert errors[1] < 0.7 * errors[0] and errors[2] < 0.7 * errors[1]
+    assert errors[2] < 1e-3
+    assert 0 < offsets[2] < 0.7 * offsets[1] < 0.49 * offsets[0]
+
+
+def test_contact_criterion_is_insensitive_to_threshold(rough, load, hard_wall):
+    state = RMDSolver(rough, SKIN, interaction=LennardJonesWall()).solve_pressure(load, initial=hard_wall)
+    peak = state.contact_pressure.max()
+    fractions = [np.mean(state.contact_pressure > fraction * peak) for fraction in (1e-2, 1e-3, 1e-4)]
+    assert state.area_fraction == fractions[1]
+    for fraction in fractions:
+        assert fraction == pytest.approx(hard_wall.area_fraction, rel=0.04)
+    assert state.fraction_below(3 * 5e-9) == pytest.approx(hard_wall.area_fraction, rel=0.04)
+
+
+def test_lennard_jones_law():
+    law = LennardJonesWall(energy=0.05, range=5e-9)
+    assert law.prefactor == pytest.approx(8 * 0.05 / (3 * 5e-9))
+    assert law.stress(5e-9) == pytest.approx(law.prefactor)
+    assert law.stress(10e-9) == pytest.approx(law.prefactor / 2**9)
+    u = np.array([3e-9, 7e-9])
+    step = 1e-15
+    numeric = (law.stress(u + step) - law.stress(u - step)) / (2 * step)
+    np.testing.assert_allclose(law.stress_derivative(u), numeric, rtol=1e-6)
+    assert isinstance(law, InteractionLaw)
+
+
+# --- analytic states ------------------------------------------------------------------------
+
+def test_flat_surface_at_imposed_separation_is_uniform():
+    surface = flat_surface()
+    law = LennardJonesWall()
+    electro = Electroadhesion(voltage=100.0, h0=0.2e-6, mode="ac")
+    separation = 2.5 * law.range
+    state = RMDSolver(surface, SKIN, interaction=law, electroadhesion=electro).solve(separation)
+    assert state.converged
+    np.testing.assert_allclose(state.separation, separation, rtol=1e-12)
+    np.testing.assert_allclose(state.contact_pressure, law.stress(separation), rtol=1e-12)
+    np.testing.assert_allclose(state.adhesive_stress, electro.stress(separation), rtol=1e-12)
+    assert state.mean_pressure == pytest.approx(law.stress(separation) - electro.stress(separation), rel=1e-12)
+    hard = RMDSolver(surface, SKIN).solve(separation)
+    assert hard.mean_pressure == 0 and hard.area_fraction == 0
+    np.testing.assert_allclose(hard.separation, separation, rtol=1e-12)
+
+
+def test_flat_surface_under_load_sits_where_the_law_carries_it():
+    law = LennardJonesWall()
+    pressure = 3e6
+    state = RMDSolver(flat_surface(), SKIN, interaction=law).solve_pressure(pressure)
+    expected = law.range * (law.prefactor / pressure) ** (1 / 9)
+    assert state.converged
+    np.testing.assert_allclose(state.separation, expected, rtol=1e-9)
+    hard = RMDSolver(flat_surface(), SKIN).solve_pressure(pressure)
+    assert hard.area_fraction == 1
+    np.testing.assert_allclose(hard.contact_pressure, pressure, rtol=1e-12)
+
+
+def full_contact_sinusoid():
+    amplitude, wavelength = 1e-6, 1e-4
+    surface = sinusoid(amplitude, wavelength, (64, 4))
+    q = 2 * np.pi / wavelength
+    swing = E_STAR * q * amplitude / 2  # Westergaard p*: full contact above it
+    state = RMDSolver(surface, SKIN).solve_pressure(2 * swing)
+    x = np.arange(64)[:, None] * wavelength / 64
+    return state, q, swing, x
+
+
+def test_sinusoid_in_full_contact_has_analytic_pressure():
+    state, q, swing, x = full_contact_sinusoid()
+    assert state.converged and state.area_fraction == 1
+    expected = 2 * swing + swing * np.cos(q * x)
+    np.testing.assert_allclose(state.contact_pressure, np.broadcast_to(expected, state.shape), rtol=0,
+                               atol=1e-7 * swing)
+
+
+def test_subsurface_stress_decays_as_boussinesq():
+    state, q, swing, x = full_contact_sinusoid()
+    np.testing.assert_allclose(state.subsurface_stress(0.0), state.contact_pressure, rtol=0, atol=1e-6 * swing)
+    depth = 0.3 / q
+    expected = 2 * swing + swing * (1 + q * depth) * np.exp(-q * depth) * np.cos(q * x)
+    np.testing.assert_allclose(state.subsurface_stress(depth), np.broadcast_to(expected, state.shape),
+                               rtol=0, atol=1e-6 * swing)
+
+
+@dataclass(frozen=True)
+class ExponentialWall:
+    """A plug-in law: sigma = scale exp(-u / decay)."""
+
+    scale: float = 1e8
+    decay: float = 2e-9
+
+    def stress(self, u):
+        return self.scale * np.exp(-np.asarray(u) / self.decay)
+
+    def stress_derivative(self, u):
+        return -self.stress(u) / self.decay
+
+
+def test_plug_in_law_is_accepted():
+    law = ExponentialWall()
+    assert isinstance(law, InteractionLaw)
+    pressure = 2e6
+    state = RMDSolver(flat_surface(), SKIN, interaction=law).solve_pressure(pressure)
+    assert state.converged
+    # force residual below tol = 1e-8 of the pressure: u within 1e-8 p / |d sigma/du| of the exact value
+    np.testing.assert_allclose(state.separation, law.decay * np.log(law.scale / pressure), rtol=0,
+                               atol=1e-8 * law.decay)
+    assert state.area_fraction == 1
+
+
+# --- distributions --------------------------------------------------------------------------
+
+def test_separation_pdf_is_normalised_per_nominal_area(hard_wall):
+    histogram = hard_wall.separation_pdf()
+    widths = np.diff(histogram.edges)
+    assert histogram.delta_weight == hard_wall.area_fraction and histogram.delta_location == 0
+    assert np.sum(histogram.density * widths) + histogram.delta_weight == pytest.approx(1, abs=1e-12)
+    centres = np.sqrt(histogram.edges[1:] * histogram.edges[:-1])
+    assert np.sum(centres * histogram.density * widths) == pytest.approx(hard_wall.mean_separation, rel=0.05)
+
+
+def test_stress_pdfs_put_the_delta_on_the_right_side(rough, load, hard_wall):
+    contact = hard_wall.stress_pdf(bins=30)
+    assert contact.delta_weight == pytest.approx(1 - hard_wall.area_fraction)
+    assert np.sum(contact.density * np.diff(contact.edges)) == pytest.approx(hard_wall.area_fraction, abs=1e-12)
+    electro = Electroadhesion(voltage=200.0, h0=0.2e-6, mode="dc")
+    state = RMDSolver(rough, SKIN, electroadhesion=electro).solve_pressure(load)
+    adhesive = state.stress_pdf(field="adhesive")
+    assert adhesive.delta_weight == state.area_fraction
+    assert adhesive.delta_location == pytest.approx(electro.max_stress)
+    assert np.sum(adhesive.density * np.diff(adhesive.edges)) == pytest.approx(1 - state.area_fraction, abs=1e-12)
+    with pytest.raises(ValueError, match="electroadhesion"):
+        hard_wall.stress_pdf(field="adhesive")
+    with pytest.raises(ValueError, match="field"):
+        hard_wall.stress_pdf(field="shear")
+
+
+# --- approach -------------------------------------------------------------------------------
+
+def test_approach_steps_down_to_target_area(rough, caplog):
+    solver = RMDSolver(rough, SKIN)
+    with caplog.at_level(logging.INFO, logger="bem.solver"):
+        states = list(solver.approach(target_area=0.05, n_steps=20, progress=False))
+    separations = [state.mean_separation for state in states]
+    areas = [state.area_fraction for state in states]
+    assert all(state.converged for state in states)
+    assert np.all(np.diff(separations) < 0) and np.all(np.diff(areas) >= 0)
+    assert areas[-1] >= 0.05 and all(area < 0.05 for area in areas[:-1])
+    assert len([r for r in caplog.records if "approach step" in r.getMessage()]) == len(states)
+    first_two = list(itertools.islice(solver.approach(n_steps=20, progress=False), 2))
+    assert [s.mean_separation for s in first_two] == pytest.approx(separations[:2], rel=1e-12)
+
+
+def test_approach_over_given_separations(rough, hard_wall):
+    targets = hard_wall.mean_separation * np.array([1.2, 1.0])
+    states = list(RMDSolver(rough, SKIN).approach(separations=targets, progress=True))
+    assert [state.mean_separation for state in states] == pytest.approx(list(targets), rel=1e-10)
+    assert states[1].mean_pressure == pytest.approx(hard_wall.mean_pressure, rel=1e-6)
+
+
+# --- persistence ----------------------------------------------------------------------------
+
+def test_save_load_round_trip(tmp_path, rough, load):
+    electro = Electroadhesion(voltage=100.0, h0=0.2e-6)
+    law = LennardJonesWall(energy=0.04, range=4e-9)
+    state = RMDSolver(rough, SKIN, interaction=law, electroadhesion=electro, hardness=3e7).solve_pressure(load)
+    path = tmp_path / "state.npz"
+    state.save(path)
+    loaded = ContactState.load(path)
+    for name in ("separation", "contact_pressure", "adhesive_stress", "displacement", "plastic_displacement",
+                 "contact", "plastic", "residual_history"):
+        np.testing.assert_array_equal(getattr(loaded, name), getattr(state, name))
+    for name in ("converged", "n_steps", "residual", "force_balance_error", "spectral_bound", "size",
+                 "mean_pressure", "area_fraction"):
+        assert getattr(loaded, name) == getattr(state, name)
+    assert loaded.solid == SKIN
+    assert loaded.parameters["interaction"] == law
+    assert loaded.parameters["electroadhesion"] == electro
+    assert loaded.parameters["hardness"] == 3e7
+    assert loaded.parameters["control"] == "pressure" and loaded.parameters["target"] == load
+    assert loaded.parameters["surface"]["seed"] == 7
+    assert loaded.parameters["package_version"] == persson.__version__
+
+
+def test_save_load_of_a_purely_elastic_state(tmp_path, hard_wall):
+    path = tmp_path / "elastic.npz"
+    hard_wall.save(path)
+    loaded = ContactState.load(path)
+    assert np.all(loaded.adhesive_stress == 0) and np.all(loaded.plastic_displacement == 0)
+    np.testing.assert_array_equal(loaded.separation, hard_wall.separation)
+    assert loaded.parameters["interaction"] == hard_wall.parameters["interaction"]
+
+
+# --- bad input and failure reporting --------------------------------------------------------
+
+def test_bad_input_raises_clear_errors(rough, hard_wall):
+    solver = RMDSolver(rough, SKIN)
+    with pytest.raises(ValueError, match="hardness"):
+        RMDSolver(rough, SKIN, hardness=-1.0)
+    with pytest.raises(ValueError, match="h0"):
+        RMDSolver(rough, SKIN, electroadhesion=Electroadhesion(voltage=100.0, h0=0.0))
+    with pytest.raises(ValueError, match="interaction"):
+        RMDSolver(rough, SKIN, interaction=object())
+    with pytest.raises(ValueError, match="surface"):
+        RMDSolver(rough.heights, SKIN)
+    with pytest.raises(ValueError, match="tol"):
+        solver.solve_pressure(1e5, tol=0.0)
+    with pytest.raises(ValueError, match="mean_separation"):
+        solver.solve(-1e-6)
+    with pytest.raises(ValueError, match="mean_pressure"):
+        solver.solve_pressure(0.0)
+    with pytest.raises(ValueError, match="max_steps"):
+        solver.solve_pressure(1e5, max_steps=0)
+    with pytest.raises(ValueError, match="initial"):
+        RMDSolver(flat_surface(), SKIN).solve_pressure(1e5, initial=hard_wall)
+    with pytest.raises(ValueError, match="target_area"):
+        solver.approach(target_area=2.0)
+    with pytest.raises(ValueError, match="separations"):
+        solver.approach(separations=[-1e-6])
+    with pytest.raises(ValueError, match="rough surface"):
+        RMDSolver(flat_surface(), SKIN).approach()
+
+
+def test_non_convergence_is_reported(rough, load):
+    solver = RMDSolver(rough, SKIN)
+    with pytest.warns(ConvergenceWarning, match="2 steps"):
+        state = solver.solve_pressure(load, max_steps=2)
+    assert not state.converged and state.n_steps == 2
+    assert state.residual == state.residual_history[-1] > 1e-8
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ConvergenceError) as failure:
+            solver.solve_pressure(load, max_steps=2, raise_on_failure=True)
+    assert not failure.value.state.converged

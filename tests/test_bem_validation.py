@@ -1,0 +1,168 @@
+"""Validation of the RMD boundary-element solver (SI "Model validation", Fig. S3).
+
+* Fig. S3a: Westergaard sinusoid, h / lambda = 0.01, 256 nodes per wavelength, up to A/A0 = 0.2.
+* Hertz: paraboloid on a half-space (contact radius and approach).
+* Fig. S3b: rigid ball on a coated half-space against the Perriot-Barthel solution.
+* Hard-wall RMD against the independent Polonsky-Keer CG on a small random surface.
+
+The default tests use small grids; the ``slow`` ones repeat them at higher resolution.
+"""
+import numpy as np
+import pytest
+
+solver_module = pytest.importorskip("bem.solver")
+RMDSolver = solver_module.RMDSolver
+
+from bem.reference import hertz, westergaard  # noqa: E402
+from bem.reference.coated_sphere import CoatedSphere  # noqa: E402
+from bem.reference.polonsky_keer import solve_hard_wall  # noqa: E402
+from bem.surface import random_surface, sinusoid, sphere  # noqa: E402
+from persson.solids import HalfSpace, Layer, LayeredSolid  # noqa: E402
+from persson.spectrum import SelfAffinePSD  # noqa: E402
+
+E_STAR = 1e6
+HALF_SPACE = HalfSpace(E_STAR, 0.0)  # E* = E for nu = 0
+AMPLITUDE, WAVELENGTH = 1e-6, 1e-4  # h / lambda = 0.01
+BALL_RADIUS = 1e-3
+
+
+def coated_solid():
+    """SI Fig. S3b: E_c = 1 MPa coating, 200 um thick, on E_b = 2 MPa, nu = 0.49."""
+    return LayeredSolid((Layer(1e6, 0.49, 200e-6),), HalfSpace(2e6, 0.49))
+
+
+def exact_contact_nodes(n, p_mean):
+    """Number of nodes (crest at node 0, 256 per wavelength) where the Westergaard pressure is > 0."""
+    x = np.arange(n) * WAVELENGTH / n
+    return np.count_nonzero(westergaard.pressure_profile(x, p_mean, AMPLITUDE, WAVELENGTH, E_STAR) > 0)
+
+
+def contact_nodes_along_x(state):
+    return int(np.count_nonzero(state.contact_pressure[:, 0] > 0))
+
+
+def radius_from_area(state, surface):
+    return np.sqrt(state.area_fraction * surface.nominal_area / np.pi)
+
+
+# --- Fig. S3a: Westergaard ----------------------------------------------------------------------
+
+def check_westergaard_curve(ny):
+    """Trace the curve by displacement control (as the SI) and check every state up to A/A0 = 0.2.
+
+    The contact edge must lie within one grid spacing of the analytic edge on each side, i.e. the
+    contact-node count along x within 2 of the exact count at the state's own mean pressure.
+    """
+    n = 256
+    surface = sinusoid(AMPLITUDE, WAVELENGTH, (n, ny))
+    solver = RMDSolver(surface, HALF_SPACE)
+    states = list(solver.approach(target_area=0.2, progress=False))
+    in_contact = [state for state in states if 0 < state.area_fraction <= 0.2 + 2 / n]
+    assert len(in_contact) >= 5
+    for state in in_contact:
+        assert state.converged
+        assert abs(contact_nodes_along_x(state) - exact_contact_nodes(n, state.mean_pressure)) <= 2
+        expected = westergaard.area_fraction(state.mean_pressure, AMPLITUDE, WAVELENGTH, E_STAR)
+        assert abs(state.area_fraction - expected) <= 2 / n
+    assert max(state.area_fraction for state in states) >= 0.2 - 2 / n
+
+
+def test_westergaard_fig_s3a():
+    check_westergaard_curve(ny=2)
+
+
+@pytest.mark.parametrize("fraction", [0.05, 0.2])
+def test_westergaard_load_control(fraction):
+    n = 256
+    surface = sinusoid(AMPLITUDE, WAVELENGTH, (n, 2))
+    p_mean = westergaard.mean_pressure(fraction, AMPLITUDE, WAVELENGTH, E_STAR)
+    state = RMDSolver(surface, HALF_SPACE).solve_pressure(p_mean)
+    assert state.converged
+    assert state.mean_pressure == pytest.approx(p_mean, rel=1e-6)
+    assert abs(contact_nodes_along_x(state) - exact_contact_nodes(n, p_mean)) <= 2
+
+
+@pytest.mark.slow
+def test_westergaard_fig_s3a_on_square_grid():
+    check_westergaard_curve(ny=256)
+
+
+# --- Hertz --------------------------------------------------------------------------------------
+
+def check_hertz(n, area_tolerance, approach_tolerance):
+    """Paraboloid in a periodic cell, a / L = 0.1 (a = 0.1 n nodes)."""
+    period = 1e-3
+    a = 0.1 * period
+    load = hertz.force(a, BALL_RADIUS, E_STAR)
+    surface = sphere(BALL_RADIUS, n, period)
+    state = RMDSolver(surface, HALF_SPACE).solve_pressure(load / period**2)
+    assert state.converged
+    assert radius_from_area(state, surface) == pytest.approx(a, rel=area_tolerance)
+    apex = state.displacement[n // 2, n // 2] - np.mean(state.displacement)
+    approach = apex + hertz.periodic_approach_offset(load, period, E_STAR)
+    assert approach == pytest.approx(hertz.approach(a, BALL_RADIUS), rel=approach_tolerance)
+
+
+def test_hertz_sphere():
+    check_hertz(128, area_tolerance=0.02, approach_tolerance=0.01)
+
+
+@pytest.mark.slow
+def test_hertz_sphere_fine_mesh():
+    check_hertz(512, area_tolerance=0.005, approach_tolerance=0.002)
+
+
+# --- Fig. S3b: coated sphere --------------------------------------------------------------------
+
+def check_coated_sphere(a_over_r, n):
+    """Contact radius within 2 % of Perriot-Barthel, cell 8 a wide (a resolved by n / 16 nodes)."""
+    solid = coated_solid()
+    a = a_over_r * BALL_RADIUS
+    load = CoatedSphere(solid, BALL_RADIUS).force(a)
+    period = 8 * a
+    surface = sphere(BALL_RADIUS, n, period)
+    state = RMDSolver(surface, solid).solve_pressure(load / period**2)
+    assert state.converged
+    assert radius_from_area(state, surface) == pytest.approx(a, rel=0.02)
+
+
+def test_coated_sphere_fig_s3b():
+    check_coated_sphere(0.2, 128)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("a_over_r", [0.05, 0.1, 0.3, 0.5, 1.0])
+@pytest.mark.parametrize("n", [256, 512])
+def test_coated_sphere_fig_s3b_sweep(a_over_r, n):
+    check_coated_sphere(a_over_r, n)
+
+
+# --- hard-wall RMD against Polonsky-Keer --------------------------------------------------------
+
+def check_against_polonsky_keer(n, solid):
+    cell = 1e-3
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / cell, q_cutoff=n * np.pi / cell / 2,
+                        q_min=2 * np.pi / cell, h_rms=1e-6)
+    surface = random_surface(psd, n, cell, rng=2018)
+    p_mean = 0.05 * E_STAR * surface.rms_slope()  # roughly 5-10 % contact
+    reference = solve_hard_wall(surface, solid, p_mean, tol=1e-10)
+    state = RMDSolver(surface, solid).solve_pressure(p_mean, tol=1e-8)
+    assert reference.converged and state.converged
+    assert 0.02 < reference.area_fraction < 0.3
+    assert abs(state.area_fraction - reference.area_fraction) <= 2 / n**2
+    difference = np.linalg.norm(state.contact_pressure - reference.pressure) / np.linalg.norm(reference.pressure)
+    assert difference < 1e-3
+    assert np.max(np.abs(state.separation - reference.gap)) < 1e-3 * surface.rms_height()
+
+
+def test_hard_wall_matches_polonsky_keer():
+    check_against_polonsky_keer(64, HALF_SPACE)
+
+
+def test_hard_wall_matches_polonsky_keer_layered():
+    check_against_polonsky_keer(64, coated_solid())
+
+
+@pytest.mark.slow
+def test_hard_wall_matches_polonsky_keer_fine():
+    check_against_polonsky_keer(256, HALF_SPACE)

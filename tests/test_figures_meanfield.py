@@ -1,0 +1,294 @@
+"""Physics checks on the data of Figs. S5, S6-S10 and "slope" (tiny mode unless marked slow)."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import persson
+from compare.cache import DataCache, parameter_hash
+from compare.config import RunConfig
+from compare.figures import densities, s5_frequency, slope_dependence
+from persson import presets
+from persson.contact import DEFAULT_GAMMA
+from persson.electro import VACUUM_PERMITTIVITY
+from persson.meanfield import MeanField
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    return RunConfig(mode="tiny", output_dir=tmp_path_factory.mktemp("figures"), executor="serial")
+
+
+# --- S5 ----------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def frequency(tiny):
+    return s5_frequency.compute(tiny)
+
+
+def test_s5_ratio_reaches_the_static_limits_at_low_and_high_frequency(frequency):
+    table = frequency["frequency"]
+    model = MeanField(presets.calibrated_psd(), presets.finger_skin(), q_points=100)
+    p0 = presets.NOMINAL_PRESSURE
+    area_off = model.solve(p0).area_fraction
+    for permittivity in s5_frequency.PERMITTIVITIES:
+        rows = table[(table.insulator_permittivity == permittivity) & (table.route == "stress-averaged")]
+        rows = rows.sort_values("frequency_hz")
+        # f -> 0: the conducting SC is short-circuited, h0 = d1/eps1; f -> inf: h0 = d1/eps1 + d_SC/eps_SC
+        low = model.solve(p0, presets.frequency_electroadhesion(100.0, permittivity, frequency=0.0))
+        high = model.solve(p0, presets.frequency_electroadhesion(100.0, permittivity, frequency=np.inf))
+        # at 0.1 Hz and 1 MHz, |h0(f) - h0(limit)| / h0 < 1e-5 (f_c = 180 Hz), hence the 1e-4
+        assert rows.area_ratio.iloc[0] == pytest.approx(low.area_fraction / area_off, rel=1e-4)
+        assert rows.area_ratio.iloc[-1] == pytest.approx(high.area_fraction / area_off, rel=1e-4)
+        assert rows.h0_real_m.iloc[0] == pytest.approx(presets.INSULATOR_THICKNESS / permittivity, rel=1e-5)
+
+
+def test_s5_ratio_steps_down_with_frequency_and_grows_with_the_permittivity(frequency):
+    table = frequency["frequency"]
+    for (_, route), rows in table.groupby(["insulator_permittivity", "route"]):
+        ratio = rows.sort_values("frequency_hz").area_ratio.to_numpy()
+        assert np.all(ratio > 1.0)
+        assert np.all(np.diff(ratio) <= 1e-12 * ratio[:-1]), route
+    lowest = table[table.frequency_hz == table.frequency_hz.min()]
+    by_eps = lowest.set_index(["route", "insulator_permittivity"]).area_ratio
+    for route in ("stress-averaged", "area-averaged"):
+        assert by_eps[(route, 8.0)] > by_eps[(route, 4.0)]  # thinner h0 = d1/eps1, stronger field
+
+
+def test_s5_crossover_is_the_dielectric_relaxation_frequency_of_the_sc(frequency):
+    layer = presets.stratum_corneum_dielectric()
+    expected = layer.conductivity / (2.0 * np.pi * VACUUM_PERMITTIVITY * layer.permittivity)
+    assert frequency["crossover"].crossover_frequency_hz.iloc[0] == pytest.approx(expected, rel=1e-12)
+    assert 100.0 < expected < 300.0  # the reference sheet's 180 Hz
+
+
+# --- slope -------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def slope(tiny):
+    return slope_dependence.compute(tiny)
+
+
+def test_slope_spectra_have_the_requested_rms_slope_and_keep_their_shape():
+    for psd in (presets.calibrated_psd(), presets.fingerprint_psd()):
+        scaled = slope_dependence.with_rms_slope(psd, 0.7)
+        assert scaled.rms_slope() == pytest.approx(0.7, rel=1e-12)
+        # the amplitude scales, the shape does not: h_rms / h' is that of the preset
+        assert scaled.h_rms() / 0.7 == pytest.approx(psd.h_rms() / psd.rms_slope(), rel=1e-12)
+
+
+def test_slope_area_off_follows_the_small_load_asymptote(slope):
+    """A/A0 -> p0 sqrt(8 / (pi gamma)) / (E* h') at small contact (Persson + Yang-Persson correction)."""
+    table = pd.concat([slope["slope"], slope["presets"]])
+    e_star = presets.STRATUM_CORNEUM_MODULUS / (1.0 - presets.SKIN_POISSON_RATIO ** 2)
+    small = table[table.area_fraction_off < 0.01]
+    asymptote = presets.NOMINAL_PRESSURE * np.sqrt(8.0 / (np.pi * DEFAULT_GAMMA)) / (e_star * small.rms_slope)
+    # calibrated: q0 d_SC = 19, E_eff = E_SC* to 1e-8, left: the O(A) erf/correction terms (< 1e-4 at
+    # A < 0.01); fingerprint: wavelengths up to 1 mm feel the softer layers below the 0.3 mm SC
+    # (E_eff(q0) below E_SC*), which raises A by about 1e-3
+    tolerance = np.where(small.spectrum == "calibrated", 2e-4, 2e-3)
+    assert np.all(np.abs(small.area_fraction_off / asymptote - 1.0) < tolerance)
+    assert len(small) >= 4
+
+
+def test_slope_ratio_falls_with_roughness_and_marks_sit_on_the_curves(slope):
+    sweep, marks = slope["slope"], slope["presets"]
+    for name, rows in sweep.groupby("spectrum"):
+        rows = rows.sort_values("rms_slope")
+        assert np.all(rows.area_ratio > 1.0) and np.all(np.diff(rows.area_ratio) < 0), name
+        mark = marks[marks.spectrum == name].iloc[0]
+        between = np.interp(np.log(mark.rms_slope), np.log(rows.rms_slope), np.log(rows.area_ratio))
+        assert rows.area_ratio.min() <= mark.area_ratio <= rows.area_ratio.max()
+        assert abs(np.log(mark.area_ratio) - between) < 0.5  # log-interpolation of a smooth curve
+    assert marks.set_index("spectrum").rms_slope["calibrated"] == pytest.approx(0.3228, rel=1e-3)
+
+
+# --- S6-S10: mean field ------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def tables(tiny):
+    return densities.shared_tables(tiny)
+
+
+def _weights(tables, source, voltage):
+    weights = tables["weights"]
+    return weights[(weights.source == source) & (weights.voltage_v == voltage)].iloc[0]
+
+
+def _log_trapezoid(x, y):
+    """int y dx on a log grid (trapezoidal in ln x)."""
+    return float(np.trapezoid(y * x, np.log(x)))
+
+
+@pytest.mark.parametrize("voltage", densities.VOLTAGES)
+def test_theory_separation_density_plus_delta_is_normalised(tables, voltage):
+    curve = tables["theory_separation"]
+    curve = curve[curve.voltage_v == voltage]
+    u, pdf = curve.separation_m.to_numpy(), curve.pdf_per_m.to_numpy()
+    weights = _weights(tables, "mean field", voltage)
+    outside = weights.below_range_weight + weights.above_range_weight
+    assert _log_trapezoid(u, pdf) + weights.area_fraction + outside == pytest.approx(1.0, abs=2e-3)
+    assert weights.continuous_weight + weights.area_fraction == pytest.approx(1.0, abs=1e-12)
+    assert 0 <= outside < 0.05
+
+
+def _outside(weights):
+    return weights.below_range_weight + weights.above_range_weight
+
+
+def test_continuous_weight_below_is_the_integral_of_the_separation_density():
+    solution = densities.mean_field_solutions(100)[100.0]
+    distribution = solution.separation_distribution
+    u = np.geomspace(1e-10, 1e-6, 4001)
+    integral = _log_trapezoid(u, solution.separation_pdf(u))
+    difference = (densities.continuous_weight_below(distribution, 1e-6)
+                  - densities.continuous_weight_below(distribution, 1e-10))
+    assert difference == pytest.approx(integral, rel=1e-5)
+    assert densities.continuous_weight_below(distribution, 1.0) == pytest.approx(
+        distribution.continuous_weight, rel=1e-12)
+    assert densities.continuous_weight_below(distribution, 0.0) == 0.0
+
+
+def test_theory_field_density_ends_at_v0_over_h0_and_is_normalised(tables):
+    curve = tables["theory_field"]
+    law = densities.electroadhesion(100.0)
+    assert law.max_field == pytest.approx(100.0 / presets.SI_H0, rel=1e-12)
+    # the curve stops at the smallest separation drawn, 1e-4 h_rms = 0.1 nm: E = V0/(h0 + 0.1 nm)
+    assert curve.field_v_per_m.iloc[-1] == pytest.approx(100.0 / presets.SI_H0, rel=1e-3)
+    assert curve.pdf_m_per_v.iloc[-1] > 0
+    weights = _weights(tables, "mean field", 100.0)
+    assert weights.max_field_v_per_m == law.max_field
+    integral = _log_trapezoid(curve.field_v_per_m.to_numpy(), curve.pdf_m_per_v.to_numpy())
+    assert integral + weights.area_fraction + _outside(weights) == pytest.approx(1.0, abs=2e-3)
+
+
+def test_theory_stress_density_ends_at_sigma_max_and_is_normalised(tables):
+    curve = tables["theory_stress"]
+    sigma_max = VACUUM_PERMITTIVITY * 100.0 ** 2 / (4.0 * presets.SI_H0 ** 2)  # SI B4, written out
+    assert curve.adhesive_stress_pa.iloc[-1] == pytest.approx(sigma_max, rel=1e-3)
+    weights = _weights(tables, "mean field", 100.0)
+    assert weights.max_stress_pa == pytest.approx(sigma_max, rel=1e-12)
+    integral = _log_trapezoid(curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy())
+    assert integral + weights.area_fraction + _outside(weights) == pytest.approx(1.0, abs=2e-3)
+
+
+def test_theory_s_function_peaks_at_sigma_max_and_integrates_to_the_mean_attraction(tables):
+    curve = tables["theory_contribution"]
+    weights = _weights(tables, "mean field", 100.0)
+    peak = curve.log10_stress.iloc[int(np.argmax(curve.contribution_pa))]
+    step = float(np.max(np.diff(curve.log10_stress)))
+    assert abs(peak - np.log10(weights.max_stress_pa)) <= step
+    np.testing.assert_allclose(curve.log10_contribution, np.log10(curve.contribution_pa), rtol=1e-12)
+    # the continuous weight below 0.1 nm feels sigma_max (to 1e-3), the one above 10 um at most sigma(10 um)
+    law = densities.electroadhesion(100.0)
+    largest_gap = densities.SEPARATION_RANGE_IN_HRMS[1] * presets.calibrated_psd().h_rms()
+    total = (np.trapezoid(curve.contribution_pa, curve.log10_stress)
+             + (weights.area_fraction + weights.below_range_weight) * weights.max_stress_pa)
+    assert total == pytest.approx(weights.mean_adhesive_stress_pa, rel=2e-3)
+    assert weights.above_range_weight * float(law.stress(largest_gap)) < 1e-3 * total
+
+
+@pytest.mark.parametrize("voltage", densities.VOLTAGES)
+def test_theory_contact_pressure_density_gives_area_and_effective_pressure(tables, voltage):
+    curve = tables["theory_pressure"]
+    curve = curve[curve.voltage_v == voltage]
+    p = curve.contact_pressure_pa.to_numpy()
+    weights = _weights(tables, "mean field", voltage)
+    assert np.trapezoid(curve.pdf_per_pa, p) == pytest.approx(weights.area_fraction, rel=2e-3)
+    assert np.trapezoid(curve.pdf_in_contact_per_pa, p) == pytest.approx(1.0, rel=2e-3)
+    # force balance: the mean contact pressure over the nominal area is p_eff = p0 + <sigma_adh>
+    assert np.trapezoid(p * curve.pdf_per_pa, p) == pytest.approx(weights.effective_pressure_pa, rel=2e-3)
+    assert weights.effective_pressure_pa == pytest.approx(presets.NOMINAL_PRESSURE
+                                                          + weights.mean_adhesive_stress_pa, rel=1e-12)
+
+
+def test_voltage_increases_the_mean_field_contact_area(tables):
+    assert _weights(tables, "mean field", 100.0).area_fraction > _weights(tables, "mean field", 0.0).area_fraction
+
+
+# --- S6-S10: BEM histograms ----------------------------------------------------------------------
+
+def _bin_sum(frame, value, unit):
+    return float(np.sum(frame[value] * (frame[f"bin_upper_{unit}"] - frame[f"bin_lower_{unit}"])))
+
+
+@pytest.mark.parametrize("voltage", densities.VOLTAGES)
+def test_bem_histograms_plus_delta_are_normalised(tables, voltage):
+    weights = _weights(tables, "BEM", voltage)
+    sep = tables["bem_separation"][tables["bem_separation"].voltage_v == voltage]
+    assert _bin_sum(sep, "pdf_per_m", "m") + weights.area_fraction + _outside(weights) == pytest.approx(1.0, abs=1e-12)
+    pressure = tables["bem_pressure"][tables["bem_pressure"].voltage_v == voltage]
+    assert _bin_sum(pressure, "pdf_per_pa", "pa") <= weights.area_fraction * (1 + 1e-12)
+    if voltage == 0:
+        return
+    for name, value, unit in (("field", "pdf_m_per_v", "v_per_m"), ("stress", "pdf_per_pa", "pa")):
+        frame = tables[f"bem_{name}"]
+        total = _bin_sum(frame, value, unit) + weights.area_fraction + _outside(weights)
+        assert total == pytest.approx(1.0, abs=1e-12), name
+
+
+def test_bem_s_function_integrates_to_the_mean_attraction(tables):
+    weights = _weights(tables, "BEM", 100.0)
+    frame = tables["bem_contribution"]
+    law = densities.electroadhesion(100.0)
+    continuous = _bin_sum(frame, "contribution_pa", "log10")
+    largest_gap = densities.SEPARATION_RANGE_IN_HRMS[1] * presets.calibrated_psd().h_rms()
+    smallest_gap = densities.SEPARATION_RANGE_IN_HRMS[0] * presets.calibrated_psd().h_rms()
+    # the points outside the range add between sigma(u_max) and sigma_max (below) / sigma(u_max) (above)
+    total = continuous + weights.area_fraction * weights.max_stress_pa
+    low = total + weights.below_range_weight * float(law.stress(smallest_gap))
+    high = total + weights.below_range_weight * weights.max_stress_pa + weights.above_range_weight * float(
+        law.stress(largest_gap))
+    assert low * (1 - 1e-9) <= weights.mean_adhesive_stress_pa <= high * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("voltage", densities.VOLTAGES)
+def test_bem_force_balance_and_convergence(tables, voltage):
+    weights = _weights(tables, "BEM", voltage)
+    assert bool(weights.converged)
+    load = weights.effective_pressure_pa - weights.mean_adhesive_stress_pa
+    assert load == pytest.approx(weights.load_pa, rel=1e-12)
+    # the solver's force-balance criterion: |load - p0| <= tol (p0 + <sigma_adh>) in every realisation
+    bound = densities.BEM_TOLERANCE * (presets.NOMINAL_PRESSURE + weights.mean_adhesive_stress_pa)
+    assert abs(load - presets.NOMINAL_PRESSURE) <= bound
+
+
+def test_bem_attraction_increases_the_contact_area(tables):
+    assert _weights(tables, "BEM", 100.0).area_fraction > _weights(tables, "BEM", 0.0).area_fraction
+
+
+def test_figure_tables_share_one_memo_which_force_renews_once_per_build(tiny, tables):
+    cache = DataCache(tiny.cache_dir)
+    key = parameter_hash("densities", "tiny", persson.__version__, densities.PARAMETERS)
+    memo = cache.load("densities", key)
+    assert int(memo["build"].build_id.iloc[0]) == os.getpid()  # written by this process (the fixture)
+    forced = RunConfig(mode="tiny", output_dir=tiny.output_dir, executor="serial", force=True)
+    stamp = cache.path("densities", key).stat().st_mtime_ns
+    data = densities.figure_tables(forced, "separation")  # same build: reused despite force
+    assert cache.path("densities", key).stat().st_mtime_ns == stamp
+    pd.testing.assert_frame_equal(data["theory"], tables["theory_separation"])
+    cache.store("densities", key, {**memo, "build": pd.DataFrame({"build_id": [-1]})})  # an earlier build
+    densities.figure_tables(RunConfig(mode="tiny", output_dir=tiny.output_dir, executor="serial"), "field")
+    assert int(cache.load("densities", key)["build"].build_id.iloc[0]) == -1  # no force: kept
+    renewed = densities.figure_tables(forced, "field")
+    assert int(cache.load("densities", key)["build"].build_id.iloc[0]) == os.getpid()
+    pd.testing.assert_frame_equal(renewed["bem"], tables["bem_field"])  # deterministic in the seeds
+
+
+@pytest.mark.slow
+def test_bem_and_mean_field_agree_at_quick_resolution(tmp_path):
+    """Quick mode (512^2, 2 realisations): the adhesionless BEM area within 15 % of the mean field.
+
+    Persson theory with the Yang-Persson correction is expected within 10-20 % of BEM at small
+    contact (reference sheet 1.3).  With 100 V both must show a clearly larger area; how much
+    larger differs (the mean field puts more of P_u next to contact) and is reported, not tested.
+    """
+    tables = densities.shared_tables(RunConfig(mode="quick", output_dir=tmp_path, executor="serial"))
+    theory, bem = _weights(tables, "mean field", 0.0), _weights(tables, "BEM", 0.0)
+    assert bem.area_fraction == pytest.approx(theory.area_fraction, rel=0.15)
+    for source in ("mean field", "BEM"):
+        ratio = _weights(tables, source, 100.0).area_fraction / _weights(tables, source, 0.0).area_fraction
+        assert ratio > 1.3, source
