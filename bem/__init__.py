@@ -1,2 +1,22 @@
-"""bem: deterministic residual-molecular-dynamics boundary-element contact solver."""
+"""bem: deterministic residual-molecular-dynamics boundary-element contact solver.
+
+A periodic FFT grid, the layered surface response of any ``persson`` solid, a hard wall or a
+repulsive Lennard-Jones wall, Maxwell-stress electroadhesion and surface plasticity (SI eqs.
+A1-A5).  Public names are re-exported here; see the README for a runnable example.
+"""
 from persson import __version__
+
+from . import reference
+from .ensemble import RandomContactTask, run_ensemble
+from .interactions import HardWall, InteractionLaw, LennardJonesWall
+from .kernel import SpectralKernel
+from .solver import RMDSolver
+from .state import ContactState, ConvergenceError, ConvergenceWarning, FieldHistogram
+from .surface import Surface, random_surface, sinusoid, sphere, wavevector_magnitudes
+
+__all__ = [
+    "ContactState", "ConvergenceError", "ConvergenceWarning", "FieldHistogram", "HardWall",
+    "InteractionLaw", "LennardJonesWall", "RMDSolver", "RandomContactTask", "SpectralKernel",
+    "Surface", "__version__", "random_surface", "reference", "run_ensemble", "sinusoid", "sphere",
+    "wavevector_magnitudes",
+]
