@@ -20,6 +20,7 @@ from typing import Any, Mapping, Sequence
 
 from .config import EXECUTORS, RunConfig
 from .registry import FIGURES, figure_ids, load_figure
+from .gallery import write_gallery
 from .runner import make_figures
 
 _SUBCOMMANDS = ("list", "make")
@@ -85,6 +86,8 @@ def main(argv: Sequence[str] | None = None, registry: Mapping[str, Any] | None =
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(report.table())
+    if registry is None:  # the product's own figures: refresh the gallery beside them
+        print(f"gallery: {write_gallery(config.output_dir)}")
     for outcome in report.failed:
         print(f"\n{outcome.figure_id} failed:\n{outcome.error}", file=sys.stderr)
     if not report.ok:

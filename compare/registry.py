@@ -43,12 +43,6 @@ FIGURES: Mapping[str, str] = MappingProxyType({
     "voltage": "compare.figures.voltage_dependence",
     "slope": "compare.figures.slope_dependence",
     "agreement": "compare.figures.agreement",
-    # Modules being written; register each here, in SI order, once its file exists
-    # (tests/test_compare_figures.py builds every registered figure in tiny mode):
-    #   "S5":      A_on/A_off against the drive frequency
-    #   "S6".."S10": mean-field separation, stress and S-function distributions
-    #   "S11":     BEM fields and PDFs at 400 V
-    #   "voltage": "compare.figures.voltage_dependence" (A/A0, u, p_eff against V0)
 })
 """Registered figures in build order: figure id -> module path."""
 
