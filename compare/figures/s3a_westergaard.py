@@ -74,9 +74,9 @@ CAPTION = (f"Normalised contact area A/A0 against the normalised squeezing press
            "periodic cell with 256 x 256 nodes (256 per wavelength as in the SI; 64 x 4 in the test suite's "
            "tiny mode), stepwise approach under displacement control until A/A0 >= "
            f"{TARGET_AREA:g}, relative residual tolerance {TOLERANCE:g}. Lower panel: displacement of each "
-           "contact edge from the analytic edge, (A_RMD - A_analytic) N/2, in grid spacings (dashed: one "
-           f"spacing). The scale is free: lambda = {WAVELENGTH * 1e6:g} um, E = {YOUNGS_MODULUS / 1e6:g} MPa, "
-           f"nu = {POISSON_RATIO:g}.")
+           "contact edge from the analytic edge, (A_RMD - A_analytic) N/2, in grid spacings (positive: RMD "
+           "contact wider; dashed: one spacing). The scale is free: "
+           f"lambda = {WAVELENGTH * 1e6:g} um, E = {YOUNGS_MODULUS / 1e6:g} MPa, nu = {POISSON_RATIO:g}.")
 
 PARAMETERS = {"amplitude_over_wavelength": AMPLITUDE_OVER_WAVELENGTH, "wavelength_m": WAVELENGTH,
               "solid": SOLID, "target_area": TARGET_AREA, "curve_area_max": CURVE_AREA_MAX,
@@ -135,7 +135,7 @@ def rmd_approach(nodes_per_wavelength: int, nodes_along_ridge: int, decrements: 
 def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
     """Analytic curve and RMD approach (grid 64 x 4 / 256 x 256 / 256 x 256; 30 / 60 / 120 decrements).
 
-    Measured (quick): 20 steps to A/A0 = 0.207, contact edges within 0.7 grid spacings of the
+    Measured (quick): 20 steps to A/A0 = 0.207, contact edges within 0.61 grid spacings of the
     analytic edges.
     """
     nodes, ridge = config.select(tiny=(64, 4), quick=(256, 256), full=(256, 256))
@@ -168,5 +168,5 @@ def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
     bottom.set_ylim(-1.6, 1.6)
     bottom.set_xlabel("squeezing pressure $p_0/E^*$")
     bottom.set_ylabel("edge error\n(grid spacings)")
-    bottom.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
+    bottom.ticklabel_format(axis="x", style="sci", scilimits=(0, 0), useMathText=True)
     return fig

@@ -63,7 +63,11 @@ BALL_RADIUS = 1e-3
 """Radius R of the rigid ball in m [SI Fig. S3b caption]."""
 
 FORCE_RANGE = (1e-5, 1.0)
-"""Loads F_N in N (not given in the SI): from a << d (Hertz on the coating) to a about 4 d."""
+"""Loads F_N of the RMD points in N (not given in the SI): from a << d (Hertz on the coating) to a
+about 3.5 d."""
+
+CURVE_RANGE = (FORCE_RANGE[0] / 2.0, FORCE_RANGE[1] * 2.0)
+"""Loads spanned by the curves in N (the plotted range), a little wider than the RMD loads."""
 
 CELL_PER_HERTZ_RADIUS = 8.0
 """Side of the periodic cell over the Hertz radius on the coating modulus (images 8 a_H apart)."""
@@ -81,14 +85,17 @@ CAPTION = ("Normalised contact radius a/R against the normal load F_N for a rigi
            f"R = {BALL_RADIUS * 1e3:g} mm) on a coated elastic half-space: coating E_c = "
            f"{COATING_MODULUS / 1e6:g} MPa, {COATING_THICKNESS * 1e6:g} um thick, on a bulk E_b = "
            f"{BULK_MODULUS / 1e6:g} MPa, nu_c = nu_b = {POISSON_RATIO:g}; frictionless hard-wall contact. "
-           "Black line: Perriot-Barthel semi-analytic solution (reference sheet 5.2). Red / blue dashed: Hertz "
-           "on the coating (infinitely thick coating) and on the bulk (vanishing coating). Markers: RMD on square "
-           f"periodic grids of increasing resolution (64, 128, 256 nodes per side; 256, 512, 1024 in full mode, 32, 64 in the test suite's tiny mode), "
-           f"cell side {CELL_PER_HERTZ_RADIUS:g} times the Hertz radius on the coating, load control, contact "
-           f"radius sqrt(A/pi), relative residual tolerance {TOLERANCE:g}. Lower panel: relative deviation of the "
-           "RMD radius from the semi-analytic radius at the same load.")
+           "Black line: Perriot-Barthel semi-analytic solution (reference sheet 5.2). Red / blue dashed: "
+           "Hertz on the coating (infinitely thick coating) and on the bulk (vanishing coating). Markers: "
+           f"RMD at loads from {FORCE_RANGE[0]:g} to {FORCE_RANGE[1]:g} N on square periodic grids of "
+           "increasing resolution (64, 128, 256 nodes per side; 256, 512, 1024 in full mode; 32, 64 in the "
+           f"test suite's tiny mode), cell side {CELL_PER_HERTZ_RADIUS:g} times the Hertz radius on the "
+           "coating, load control, contact radius sqrt(A/pi) from the nodes with positive pressure, relative "
+           f"residual tolerance {TOLERANCE:g}. Lower panel: relative deviation of the RMD radius from the "
+           "semi-analytic radius at the same load.")
 
 PARAMETERS = {"solid": SOLID, "ball_radius_m": BALL_RADIUS, "force_range_n": FORCE_RANGE,
+              "curve_range_n": CURVE_RANGE,
               "cell_per_hertz_radius": CELL_PER_HERTZ_RADIUS, "tolerance": TOLERANCE}
 
 
@@ -130,8 +137,8 @@ class Indentation:
 
 
 def analytic_curve(points: int) -> pd.DataFrame:
-    """Semi-analytic solution on ``points`` contact radii spanning :data:`FORCE_RANGE`."""
-    low, high = (float(_REFERENCE.contact_radius(force)) for force in FORCE_RANGE)
+    """Semi-analytic solution on ``points`` contact radii spanning :data:`CURVE_RANGE`."""
+    low, high = (float(_REFERENCE.contact_radius(force)) for force in CURVE_RANGE)
     radii = np.geomspace(low, high, points)
     solutions = [_REFERENCE.solve(radius) for radius in radii]
     table = pd.DataFrame({"force_n": [solution.force for solution in solutions], "contact_radius_m": radii,
@@ -142,8 +149,8 @@ def analytic_curve(points: int) -> pd.DataFrame:
 
 
 def hertz_lines(points: int) -> pd.DataFrame:
-    """Hertz a/R on the coating and on the bulk reduced moduli, on ``points`` loads spanning the range."""
-    force = np.geomspace(*FORCE_RANGE, points)
+    """Hertz a/R on the coating and on the bulk reduced moduli, on ``points`` loads spanning :data:`CURVE_RANGE`."""
+    force = np.geomspace(*CURVE_RANGE, points)
     table = pd.DataFrame({
         "force_n": force,
         "radius_ratio_coating": hertz.contact_radius(force, BALL_RADIUS, SOLID.layers[0].reduced_modulus) / BALL_RADIUS,
@@ -156,8 +163,8 @@ def hertz_lines(points: int) -> pd.DataFrame:
 def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
     """Curves and RMD points (grids 32, 64 / 64, 128, 256 / 256, 512, 1024 nodes; 3 / 9 / 13 loads).
 
-    Measured (quick, n = 64 / 128 / 256): the RMD radius deviates from the semi-analytic one by
-    about 3 % / 0.5 % / 0.4 %.
+    Measured (quick, n = 64 / 128 / 256): the RMD radius deviates from the semi-analytic one by at
+    most 3.4 % / 1.8 % / 0.5 % (always under 0.3 grid spacings).
     """
     grids = config.select(tiny=(32, 64), quick=(64, 128, 256), full=(256, 512, 1024))
     forces = np.geomspace(*FORCE_RANGE, config.select(tiny=3, quick=9, full=13))
@@ -190,7 +197,7 @@ def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
         top.plot(rows.force_n, rows.radius_ratio, **style, label=f"RMD, {nodes} $\\times$ {nodes}")
         bottom.plot(rows.force_n, 100.0 * rows.relative_error, **style)
     top.set_xscale("log")
-    top.set_xlim(*FORCE_RANGE)
+    top.set_xlim(*CURVE_RANGE)
     top.set_ylim(0.0, None)
     top.set_ylabel("contact radius $a/R$")
     top.legend(loc="upper left")
