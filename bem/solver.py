@@ -58,9 +58,11 @@ force-balance error ``|<sigma_c> - <sigma_adh> - p_ext| / scale``.  A run that s
 (or raises :class:`ConvergenceError` with ``raise_on_failure=True``): non-convergence is never
 silent.
 
-Performance: about 70 % of a step is the two FFT pairs; the rest is some fifteen elementwise
-passes (work arrays are reused between steps).  Set ``OPENBLAS_NUM_THREADS=1`` in the
-environment (before numpy is imported) and let the FFT use the cores through ``workers``.  From
+Performance: a step is two FFT pairs plus some fifteen elementwise passes over the grid (work
+arrays are reused between steps); the FFTs took 62-72 % of the solve time in
+``benchmarks/bench_rmd.py`` (256 to 4096 nodes per side), a step about three pairs.  Set
+``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use
+the cores through ``workers``.  From
 2048 x 2048 on, glibc serves every array with fresh ``mmap`` pages whose page faults cost as
 much as the transforms; ``MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824``
 in the environment of the Python process avoids that.  See ``benchmarks/bench_rmd.py``.
@@ -101,7 +103,7 @@ chaotic transient, an overestimate only a slower rate until the bound has decaye
 BOUND_MARGIN = 1.3
 """Factor between the largest measured Rayleigh quotient and the bound ``L``."""
 
-BOUND_DECAY = 0.95
+BOUND_DECAY = 0.98
 """Per-step decay of ``L`` while no quotient comes near it (lets a transient overshoot relax)."""
 
 BOUND_WINDOW = 20

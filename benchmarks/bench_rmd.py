@@ -7,7 +7,9 @@ peak resident memory (``resource.getrusage``) is its own.  Per size the child me
 same process:
 
 * the wall time of one rfft2 + irfft2 pair on the grid (the unit of "step cost");
-* the RMD hard-wall solve under load control (steps, seconds, seconds per step in FFT pairs);
+* the RMD hard-wall solve under load control (steps, seconds; seconds per step in FFT pairs, both
+  against the separately timed pair and against the pair time inside the solve from a cProfile
+  of it, which is robust to other load on the machine; the share of the solve spent in FFTs);
 * optionally the Polonsky-Keer CG reference (iterations, seconds, and the differences of the
   two solutions: contact area, pressure field, separation field);
 * optionally the Lennard-Jones wall (default parameters, warm-started from the hard-wall state),
@@ -30,7 +32,9 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import cProfile  # noqa: E402
 import json  # noqa: E402
+import pstats  # noqa: E402
 import resource  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -72,6 +76,17 @@ def fft_pair_seconds(n: int, repeats: int = 8) -> float:
     return float(np.median(times[1:]))
 
 
+def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
+    """Total time in the pocketfft r2c/c2r kernels and the number of r2c calls of a profile."""
+    stats = pstats.Stats(profile).stats
+    seconds, calls = 0.0, 0
+    for (_, _, name), (_, primitive_calls, total_time, _, _) in stats.items():
+        if name.endswith(("pypocketfft.r2c>", "pypocketfft.c2r>")):
+            seconds += total_time
+            calls += primitive_calls if name.endswith("r2c>") else 0
+    return seconds, calls
+
+
 def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
     from bem.interactions import LennardJonesWall
     from bem.solver import RMDSolver
@@ -79,11 +94,20 @@ def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
     surface, solid, pressure = make_problem(n)
     pair = fft_pair_seconds(n)
     start = time.perf_counter()
-    state = RMDSolver(surface, solid).solve_pressure(pressure, tol=TOLERANCE)
+    solver = RMDSolver(surface, solid)
+    setup = time.perf_counter() - start
+    profile = cProfile.Profile()
+    start = time.perf_counter()
+    with profile:
+        state = solver.solve_pressure(pressure, tol=TOLERANCE)
     seconds = time.perf_counter() - start
+    fft_seconds, fft_pairs = fft_seconds_in(profile)
+    steps = max(state.n_steps, 1)
     result = {
         "n": n, "steps": state.n_steps, "converged": state.converged, "seconds": seconds,
-        "fft_pair_seconds": pair, "step_cost_pairs": seconds / max(state.n_steps, 1) / pair,
+        "setup_seconds": setup, "fft_pair_seconds": pair, "step_cost_pairs": seconds / steps / pair,
+        "fft_pairs": fft_pairs, "fft_share": fft_seconds / seconds,
+        "step_cost_pairs_in_solve": seconds / steps / (fft_seconds / fft_pairs),
         "area_fraction": state.area_fraction, "residual": state.residual,
     }
     if with_lj:
@@ -109,7 +133,8 @@ def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
 
 
 def format_table(rows: list[dict]) -> str:
-    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pairs':>10} {'peak MiB':>9} "
+    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'in-solve':>8} "
+              f"{'FFT %':>5} {'peak MiB':>9} "
               f"{'CG its':>6} {'CG s':>8} {'CG/RMD':>7} {'dA':>9} {'dp/p':>9} {'du/hrms':>9} "
               f"{'LJ steps':>8} {'LJ/HW':>6}")
     lines = [header]
@@ -120,7 +145,8 @@ def format_table(rows: list[dict]) -> str:
         lj = (f"{row['lj_steps']:>8d} {row['lj_seconds'] / row['seconds']:>6.2f}"
               if "lj_seconds" in row else f"{'-':>8} {'-':>6}")
         lines.append(f"{row['n']:>5d} {row['steps']:>5d} {row['seconds']:>8.2f} {row['fft_pair_seconds'] * 1e3:>8.2f} "
-                     f"{row['step_cost_pairs']:>10.2f} {row['peak_rss_mib']:>9.0f} {cg} {lj}")
+                     f"{row['step_cost_pairs']:>9.2f} {row['step_cost_pairs_in_solve']:>8.2f} "
+                     f"{100 * row['fft_share']:>5.0f} {row['peak_rss_mib']:>9.0f} {cg} {lj}")
     return "\n".join(lines)
 
 
