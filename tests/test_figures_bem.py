@@ -6,7 +6,6 @@ import pandas as pd
 import pytest
 from scipy import constants, stats
 
-from compare.config import RunConfig
 from compare.figures import agreement, s11_bem_maps
 from compare.style import figure_style
 from persson import presets
@@ -21,9 +20,6 @@ def dc_stress(voltage, separation):
     return EPS0 * voltage**2 / (2.0 * (separation + presets.SI_H0) ** 2)
 
 
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    return RunConfig(mode="tiny", output_dir=tmp_path_factory.mktemp("figures"), executor="serial")
 
 
 @pytest.fixture(scope="module")

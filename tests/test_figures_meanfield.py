@@ -17,9 +17,6 @@ from persson.electro import VACUUM_PERMITTIVITY
 from persson.meanfield import MeanField
 
 
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    return RunConfig(mode="tiny", output_dir=tmp_path_factory.mktemp("figures"), executor="serial")
 
 
 # --- S5 ----------------------------------------------------------------------------------------
