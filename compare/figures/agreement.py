@@ -158,8 +158,7 @@ def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
     """The mean field and the BEM ensemble (the surfaces of Fig. S11) at each voltage, one row per voltage."""
     resolution = config.select(**s11_bem_maps.RESOLUTIONS)
     model = s11_bem_maps.mean_field(resolution)
-    task = s11_bem_maps.make_task(config, resolution, VOLTAGES, None)
-    realisations = s11_bem_maps.run_bem(config, task, resolution.realisations)
+    realisations = s11_bem_maps.run_bem(config, resolution, VOLTAGES)
     statistics = s11_bem_maps.surface_statistics(realisations, resolution)
     surfaces = {f"{name}_{source}{unit}": statistics[label][f"{name}{unit}"]
                 for name, unit in (("rms_height", "_m"), ("rms_slope", ""))

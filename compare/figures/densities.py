@@ -60,6 +60,7 @@ from __future__ import annotations
 import fcntl
 import multiprocessing
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,6 +94,9 @@ BEM_TOLERANCE = 1e-6
 against 1e-8 it changes no contact node, the mean attraction by 5e-7 relative and the separation
 histogram by one node, for 25 % fewer steps."""
 
+ELECTROADHESION_MODE = "ac"
+"""Stress law of Figs. S6-S10 in theory and BEM: the period average, factor 1/4, SI eq. B4."""
+
 PRESSURE_RANGE_IN_RMS = 6.0
 """Upper end of the contact-pressure axis in units of the theory's full-contact rms pressure sqrt(2 G)."""
 
@@ -105,7 +109,7 @@ _FIELD_VOLTAGES = tuple(v for v in VOLTAGES if v != 0)
 
 @dataclass(frozen=True)
 class Resolution:
-    """Resolution of one mode.
+    """Resolution of one mode of a figure that compares the mean field with a BEM ensemble.
 
     Attributes
     ----------
@@ -119,8 +123,6 @@ class Resolution:
         BEM surface realisations.
     bins_per_decade : int
         Log bins per decade of the BEM histograms of separation, field and stress.
-    pressure_bins : int
-        Linear bins of the BEM contact-pressure histogram.
     """
 
     q_points: int
@@ -128,12 +130,24 @@ class Resolution:
     grid_nodes: int
     realisations: int
     bins_per_decade: int
+
+
+@dataclass(frozen=True)
+class DensityResolution(Resolution):
+    """:class:`Resolution` of Figs. S6-S10 with the contact-pressure histogram.
+
+    Attributes
+    ----------
+    pressure_bins : int
+        Linear bins of the BEM contact-pressure histogram.
+    """
+
     pressure_bins: int
 
 
-RESOLUTIONS = {"tiny": Resolution(100, 80, 64, 1, 4, 12),
-               "quick": Resolution(400, 300, 512, 2, 8, 30),
-               "full": Resolution(400, 600, 1024, 8, 10, 40)}
+RESOLUTIONS = {"tiny": DensityResolution(100, 80, 64, 1, 4, 12),
+               "quick": DensityResolution(400, 300, 512, 2, 8, 30),
+               "full": DensityResolution(400, 600, 1024, 8, 10, 40)}
 """Per mode: tiny (test suite), quick (512^2 grid, Nyquist 1.6e7 1/m > q1), full (1024^2, 8 realisations)."""
 
 
@@ -202,7 +216,7 @@ VISIBLE_DECADES = 6.0
 """Decades of the value axis shown below the largest theory value (the far Gaussian tails are cut)."""
 
 PARAMETERS = {"voltages_v": VOLTAGES, "pressure_pa": presets.NOMINAL_PRESSURE, "h0_m": presets.SI_H0,
-              "electroadhesion_mode": "ac", "psd": _PSD, "solid": _SOLID, "cell_m": _CELL,
+              "electroadhesion_mode": ELECTROADHESION_MODE, "psd": _PSD, "solid": _SOLID, "cell_m": _CELL,
               "bem_interaction": "hard wall", "bem_tolerance": BEM_TOLERANCE, "seed_base": SEED_BASE,
               "separation_range_in_hrms": SEPARATION_RANGE_IN_HRMS, "pressure_range_in_rms": PRESSURE_RANGE_IN_RMS,
               "correction": DEFAULT_CORRECTION, "gamma": DEFAULT_GAMMA,
@@ -226,9 +240,13 @@ def caption(text: str) -> str:
 
 # --- mean field ------------------------------------------------------------------------------
 
-def electroadhesion(voltage: float):
-    """The law of both theory and BEM at ``voltage`` (V): ac mode, h0 = 0.2 um; None at 0 V."""
-    return presets.finger_electroadhesion(voltage, mode="ac") if voltage != 0 else None
+def electroadhesion(voltage: float, mode: str = ELECTROADHESION_MODE):
+    """The finger's law of theory and BEM at ``voltage`` (V), h0 = 0.2 um; None at 0 V.
+
+    ``mode`` is that of ``persson.presets.finger_electroadhesion``: "ac" (SI eq. B4, factor 1/4,
+    Figs. S6-S10) or "dc" (SI eq. A5, factor 1/2, Fig. S11).
+    """
+    return presets.finger_electroadhesion(voltage, mode=mode) if voltage != 0 else None
 
 
 def mean_field_solutions(q_points: int) -> dict[float, MeanFieldSolution]:
@@ -348,7 +366,7 @@ class HistogramEdges:
     pressure: np.ndarray
 
     @classmethod
-    def build(cls, resolution: Resolution, pressure_limit: float) -> "HistogramEdges":
+    def build(cls, resolution: DensityResolution, pressure_limit: float) -> "HistogramEdges":
         """Edges for ``resolution`` with the contact-pressure axis ending at ``pressure_limit`` (Pa)."""
         per_decade = resolution.bins_per_decade
         laws = {v: electroadhesion(v) for v in _FIELD_VOLTAGES}
@@ -360,28 +378,43 @@ class HistogramEdges:
 
 
 @dataclass(frozen=True, eq=False)
-class DensityRealisation:
-    """One BEM realisation at every voltage, reduced to histograms (a picklable ensemble task).
+class BEMRealisation:
+    """One BEM realisation solved at several voltages, each state reduced by ``reduce`` (a picklable ensemble task).
 
-    Calling it with a seed generates ``random_surface(bem_spectrum(N), N, 2 pi/q0, seed, sampling=BEM_SAMPLING)``,
-    solves it with ``bem.solver.RMDSolver`` (hard wall, ``solve_pressure(p0)``) at each voltage of
-    :data:`VOLTAGES`, and returns per voltage the densities per nominal area on the common
-    :class:`HistogramEdges` (from ``ContactState.separation_pdf`` and ``stress_pdf``; the field
-    density is the separation density on the images ``u(E)`` of the field edges, re-expressed per
-    unit field), the per-bin sums of the stress over the grid (for ``S``), and summary numbers.
+    Calling it with a seed generates ``random_surface(bem_spectrum(N), N, 2 pi/q0, seed, sampling=BEM_SAMPLING)``
+    and solves it with ``bem.solver.RMDSolver`` (finger skin, hard wall, :func:`electroadhesion` in
+    ``electroadhesion_mode``, ``solve_pressure(p0, tol)``) at each voltage; the same surface at every voltage.
+    Figs. S6-S10 reduce the states with :class:`DensityHistograms`, Fig. S11 and the agreement table
+    with ``compare.figures.s11_bem_maps.StateReduction``.
 
     Parameters
     ----------
     grid_nodes : int
         Nodes per axis.
-    edges : HistogramEdges
-        Bin edges.
+    voltages : tuple of float
+        Voltage amplitudes in V.
+    electroadhesion_mode : str
+        "ac" or "dc" (see :func:`electroadhesion`).
+    tol : float
+        Relative force-residual tolerance of the solves.
+    reduce : callable
+        ``reduce(state, voltage)`` -> dict: what is kept of a ``bem.state.ContactState`` at ``voltage``
+        (V); picklable when the realisations run in other processes.
     fft_workers : int
         FFT threads of the solver (-1: all cores; 1 when realisations run in parallel).
+
+    Returns (of a call)
+    -------------------
+    dict
+        ``rms_height_m``, ``rms_slope`` (of the generated surface) and ``voltages``: per voltage
+        ``reduce(state, voltage)``.
     """
 
     grid_nodes: int
-    edges: HistogramEdges
+    voltages: tuple
+    electroadhesion_mode: str
+    tol: float
+    reduce: Callable
     fft_workers: int = -1
 
     def __call__(self, seed: int) -> dict:
@@ -391,15 +424,50 @@ class DensityRealisation:
 
         surface = random_surface(bem_spectrum(self.grid_nodes), self.grid_nodes, _CELL, seed, sampling=BEM_SAMPLING)
         result = {"rms_height_m": surface.rms_height(), "rms_slope": surface.rms_slope(), "voltages": {}}
-        for voltage in VOLTAGES:
-            law = electroadhesion(voltage)
+        for voltage in self.voltages:
+            law = electroadhesion(voltage, self.electroadhesion_mode)
             solver = RMDSolver(surface, _SOLID, interaction=HardWall(), electroadhesion=law, workers=self.fft_workers)
-            state = solver.solve_pressure(presets.NOMINAL_PRESSURE, tol=BEM_TOLERANCE)
+            state = solver.solve_pressure(presets.NOMINAL_PRESSURE, tol=self.tol)
             result["voltages"][voltage] = self.reduce(state, voltage)
         return result
 
-    def reduce(self, state, voltage: float) -> dict:
-        """Histograms and summary numbers of one ``bem.state.ContactState`` at ``voltage`` (V)."""
+
+def run_realisations(config: RunConfig, resolution: Resolution, voltages, electroadhesion_mode: str, tol: float,
+                     reduce: Callable) -> list[dict]:
+    """The :class:`BEMRealisation` ensemble of ``resolution`` for the seeds ``SEED_BASE + k`` via ``run_ensemble``.
+
+    The realisations run on the executor named by ``config`` (``config.jobs`` workers); each solver
+    uses all cores for its FFTs when they run one at a time, one core otherwise.  ``voltages`` (V),
+    ``electroadhesion_mode``, ``tol`` and ``reduce`` are those of :class:`BEMRealisation`.
+    """
+    from bem.ensemble import run_ensemble
+
+    task = BEMRealisation(resolution.grid_nodes, tuple(voltages), electroadhesion_mode, tol, reduce,
+                          fft_workers=-1 if config.jobs == 1 else 1)
+    seeds = [SEED_BASE + k for k in range(resolution.realisations)]
+    with open_executor(config) as executor:
+        return run_ensemble(task, seeds, executor)
+
+
+@dataclass(frozen=True, eq=False)
+class DensityHistograms:
+    """The reduction of Figs. S6-S10: one BEM state at ``voltage`` to histograms and summary numbers.
+
+    Called with a ``bem.state.ContactState`` and its voltage (V), it returns the densities per
+    nominal area on the common :class:`HistogramEdges` (from ``ContactState.separation_pdf`` and
+    ``stress_pdf``; the field density is the separation density on the images ``u(E)`` of the field
+    edges, re-expressed per unit field), the per-bin sums of the stress over the grid (for ``S``),
+    and summary numbers.
+
+    Parameters
+    ----------
+    edges : HistogramEdges
+        Bin edges.
+    """
+
+    edges: HistogramEdges
+
+    def __call__(self, state, voltage: float) -> dict:
         edges = self.edges
         below = state.fraction_below(_SEPARATION_RANGE[0]) - state.area_fraction
         densities = {"separation": state.separation_pdf(edges.separation).density,
@@ -493,20 +561,6 @@ def bem_tables(realisations: list[dict], edges: HistogramEdges, grid_nodes: int)
     return bem
 
 
-def run_bem(config: RunConfig, resolution: Resolution, edges: HistogramEdges) -> list[dict]:
-    """The BEM ensemble: :class:`DensityRealisation` for ``resolution.realisations`` seeds via ``run_ensemble``.
-
-    The realisations run on the executor named by ``config`` (``config.jobs`` workers); each solver
-    uses all cores for its FFTs when they run one at a time, one core otherwise.
-    """
-    from bem.ensemble import run_ensemble
-
-    task = DensityRealisation(resolution.grid_nodes, edges, fft_workers=-1 if config.jobs == 1 else 1)
-    seeds = [SEED_BASE + k for k in range(resolution.realisations)]
-    with open_executor(config) as executor:
-        return run_ensemble(task, seeds, executor)
-
-
 # --- the shared data of Figs. S6-S10 ------------------------------------------------------------
 
 _MEMO_ID = "densities"
@@ -530,7 +584,9 @@ def compute_tables(config: RunConfig) -> dict[str, pd.DataFrame]:
     solutions = mean_field_solutions(resolution.q_points)
     theory = theory_tables(solutions, resolution.curve_points)
     edges = HistogramEdges.build(resolution, pressure_axis_limit(solutions))
-    bem = bem_tables(run_bem(config, resolution, edges), edges, resolution.grid_nodes)
+    realisations = run_realisations(config, resolution, VOLTAGES, ELECTROADHESION_MODE, BEM_TOLERANCE,
+                                    DensityHistograms(edges))
+    bem = bem_tables(realisations, edges, resolution.grid_nodes)
     tables = {f"theory_{name}": frame for name, frame in theory.items()}
     tables.update({f"bem_{name}": bem[name] for name in DENSITIES})
     tables["weights"] = pd.concat([theory_weights(solutions), bem["weights"]], ignore_index=True)

@@ -63,8 +63,9 @@ from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from compare.config import RunConfig, open_executor
+from compare.config import RunConfig
 from compare.figures import densities
+from compare.figures.densities import Resolution
 from compare.style import REFERENCE, SIMULATION, THEORY, VOLTAGE_COLORS, figure
 from persson import presets
 from persson.contact import DEFAULT_CORRECTION, DEFAULT_GAMMA
@@ -79,6 +80,9 @@ VOLTAGE = presets.SI_VOLTAGES[-1]
 ELECTROADHESION_MODE = "dc"
 """Stress law of Fig. S11 in theory and BEM: factor 1/2, SI eq. A5 (the SI's BEM law)."""
 
+BEM_TOLERANCE = 1e-8
+"""Relative force-residual tolerance of the BEM solves (that of ``RMDSolver.solve_pressure`` by default)."""
+
 PATCH_FRACTION = 0.25
 """Side of the magnified patch as a fraction of the cell (25 um of the 100 um cell)."""
 
@@ -87,36 +91,11 @@ _SOLID = presets.finger_skin()
 _CELL = 2.0 * np.pi / _PSD.q_min
 
 
-@dataclass(frozen=True)
-class Resolution:
-    """Resolution of one mode.
-
-    Attributes
-    ----------
-    q_points : int
-        q nodes of the mean field.
-    curve_points : int
-        Points per theory curve.
-    grid_nodes : int
-        BEM grid nodes per axis (cell ``2 pi/q0``).
-    realisations : int
-        BEM surface realisations (the maps show the first).
-    bins_per_decade : int
-        Log bins per decade of the BEM histograms.
-    """
-
-    q_points: int
-    curve_points: int
-    grid_nodes: int
-    realisations: int
-    bins_per_decade: int
-
-
 RESOLUTIONS = {"tiny": Resolution(100, 80, 64, 1, 4),
                "quick": Resolution(400, 300, 512, 2, 8),
                "full": Resolution(400, 600, 1024, 4, 10)}
 """Per mode: tiny (test suite), quick (512^2 grid, Nyquist 1.6e7 1/m > q1, the grid of Figs. S6-S10),
-full (1024^2, 4 realisations)."""
+full (1024^2, 4 realisations); the maps show the first realisation."""
 
 PARAMETERS = {"voltage_v": VOLTAGE, "electroadhesion_mode": ELECTROADHESION_MODE,
               "pressure_pa": presets.NOMINAL_PRESSURE, "h0_m": presets.SI_H0, "psd": _PSD, "solid": _SOLID,
@@ -149,7 +128,7 @@ CAPTION = (
 
 def electroadhesion(voltage: float):
     """The dc law (SI A5, factor 1/2, h0 = 0.2 um) at ``voltage`` in V; None at 0 V."""
-    return presets.finger_electroadhesion(voltage, mode=ELECTROADHESION_MODE) if voltage != 0 else None
+    return densities.electroadhesion(voltage, ELECTROADHESION_MODE)
 
 
 def mean_field(resolution: Resolution) -> MeanField:
@@ -240,62 +219,36 @@ def patch_of(field: np.ndarray, origin: tuple[int, int], side: int) -> np.ndarra
 # --- BEM -----------------------------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
-class VoltageRealisation:
-    """One BEM realisation at several voltages, reduced to summaries and histograms (an ensemble task).
+class StateReduction:
+    """The reduction of Fig. S11 and the agreement table: one BEM state at ``voltage`` to summaries and histograms.
 
-    Calling it with a seed generates ``bem.surface.random_surface(densities.bem_spectrum(N), N, 2 pi/q0,
-    seed)`` and solves it with ``bem.solver.RMDSolver`` (hard wall, :func:`electroadhesion`,
-    ``solve_pressure(p0)``) at each voltage.
+    The states come from :func:`run_bem` (``densities.BEMRealisation`` with :func:`electroadhesion`).
 
     Parameters
     ----------
-    grid_nodes : int
-        Nodes per axis.
-    voltages : tuple of float
-        Voltages in V.
     separation_edges : numpy.ndarray
         Log bin edges of the separation histogram (m).
     stress_edges : dict of float to numpy.ndarray
         Per non-zero voltage: log bin edges of the attraction histogram (Pa).
     patch_side : int or None
         Nodes per side of the patch around the largest contact cluster kept per voltage; None: no patch.
-    fft_workers : int
-        FFT threads of the solver (-1: all cores; 1 when realisations run in parallel).
 
     Returns (of a call)
     -------------------
     dict
-        ``rms_height_m``, ``rms_slope`` and ``voltages``: per voltage a dict with ``area_fraction``,
-        ``mean_separation_m``, ``mean_contact_pressure_pa`` (per nominal area), ``mean_adhesive_stress_pa``,
-        ``load_pa``, ``converged``, ``steps``, ``points`` (grid nodes), ``gaps`` (the sorted separations
-        of the nodes out of contact, m), ``separation_density`` (1/m) and, at non-zero voltage,
-        ``stress_density`` (1/Pa) on the edges, and with a patch: ``patch`` (dict of the patch fields),
-        ``patch_origin`` (row, column) and ``cluster_nodes``.
+        For a ``bem.state.ContactState`` and its voltage (V): ``area_fraction``, ``mean_separation_m``,
+        ``mean_contact_pressure_pa`` (per nominal area), ``mean_adhesive_stress_pa``, ``load_pa``,
+        ``converged``, ``steps``, ``points`` (grid nodes), ``gaps`` (the sorted separations of the
+        nodes out of contact, m), ``separation_density`` (1/m) and, at non-zero voltage,
+        ``stress_density`` (1/Pa) on the edges, and with a patch: ``patch`` (dict of the patch
+        fields), ``patch_origin`` (row, column) and ``cluster_nodes``.
     """
 
-    grid_nodes: int
-    voltages: tuple
     separation_edges: np.ndarray
     stress_edges: dict
     patch_side: int | None = None
-    fft_workers: int = -1
 
-    def __call__(self, seed: int) -> dict:
-        from bem.interactions import HardWall
-        from bem.solver import RMDSolver
-        from bem.surface import random_surface
-
-        surface = random_surface(densities.bem_spectrum(self.grid_nodes), self.grid_nodes, _CELL, seed,
-                                 sampling=densities.BEM_SAMPLING)
-        result = {"rms_height_m": surface.rms_height(), "rms_slope": surface.rms_slope(), "voltages": {}}
-        for voltage in self.voltages:
-            solver = RMDSolver(surface, _SOLID, interaction=HardWall(), electroadhesion=electroadhesion(voltage),
-                               workers=self.fft_workers)
-            result["voltages"][voltage] = self.reduce(solver.solve_pressure(presets.NOMINAL_PRESSURE), voltage)
-        return result
-
-    def reduce(self, state, voltage: float) -> dict:
-        """Summary, histograms and (optionally) the patch of one ``bem.state.ContactState`` at ``voltage`` (V)."""
+    def __call__(self, state, voltage: float) -> dict:
         reduced = {"area_fraction": state.area_fraction, "mean_separation_m": state.mean_separation,
                    "mean_contact_pressure_pa": float(np.mean(state.contact_pressure)),
                    "mean_adhesive_stress_pa": float(np.mean(state.adhesive_stress)),
@@ -314,30 +267,22 @@ class VoltageRealisation:
         return reduced
 
 
-def run_bem(config: RunConfig, task: VoltageRealisation, realisations: int) -> list[dict]:
-    """``task`` for the seeds ``densities.SEED_BASE + k``, k < ``realisations``, on ``config``'s executor."""
-    from bem.ensemble import run_ensemble
+def run_bem(config: RunConfig, resolution: Resolution, voltages, patch_side: int | None = None) -> list[dict]:
+    """The BEM realisations of ``resolution`` at ``voltages`` (V), each state reduced by :class:`StateReduction`.
 
-    seeds = [densities.SEED_BASE + k for k in range(realisations)]
-    with open_executor(config) as executor:
-        return run_ensemble(task, seeds, executor)
-
-
-def make_task(config: RunConfig, resolution: Resolution, voltages: tuple, patch_side: int | None) -> VoltageRealisation:
-    """The :class:`VoltageRealisation` of ``resolution`` at ``voltages`` (V).
-
-    One FFT thread per solver when realisations run in parallel (``config.jobs > 1``), all cores otherwise.
+    ``densities.run_realisations`` with the seeds of Figs. S6-S10, :data:`ELECTROADHESION_MODE` and
+    :data:`BEM_TOLERANCE`; the histograms on :func:`separation_edges` and :func:`stress_edges`.
     """
-    return VoltageRealisation(resolution.grid_nodes, tuple(voltages), separation_edges(resolution),
-                              {v: stress_edges(resolution, v) for v in voltages if v != 0}, patch_side,
-                              fft_workers=-1 if config.jobs == 1 else 1)
+    reduction = StateReduction(separation_edges(resolution),
+                               {v: stress_edges(resolution, v) for v in voltages if v != 0}, patch_side)
+    return densities.run_realisations(config, resolution, voltages, ELECTROADHESION_MODE, BEM_TOLERANCE, reduction)
 
 
 def pooled(realisations: list[dict], voltage: float) -> dict:
     """The realisations at ``voltage`` pooled: means of the summaries and densities, all gaps sorted.
 
     All realisations have the same number of nodes, so the pooled density is the mean density.
-    Returns the keys of :meth:`VoltageRealisation.reduce` (``converged``: all; ``steps``: the
+    Returns the keys of :class:`StateReduction` (``converged``: all; ``steps``: the
     largest; ``points``: the total), without the patch.
     """
     runs = [r["voltages"][voltage] for r in realisations]
@@ -431,8 +376,7 @@ def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
     resolution = config.select(**RESOLUTIONS)
     solution = mean_field(resolution).solve(presets.NOMINAL_PRESSURE, electroadhesion(VOLTAGE))
     side = max(2, int(round(PATCH_FRACTION * resolution.grid_nodes)))
-    task = make_task(config, resolution, (VOLTAGE,), side)
-    realisations = run_bem(config, task, resolution.realisations)
+    realisations = run_bem(config, resolution, (VOLTAGE,), side)
     first = realisations[0]["voltages"][VOLTAGE]
     bem = pooled(realisations, VOLTAGE)
     spacing = _CELL / resolution.grid_nodes
@@ -444,10 +388,10 @@ def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
                                           "cluster_fraction": [first["cluster_nodes"] / first["points"]],
                                           "grid_nodes": [resolution.grid_nodes], "cell_size_m": [_CELL]})}
     tables.update(theory_tables(solution, resolution.curve_points))
-    tables["bem_separation"] = _histogram_table(task.separation_edges, bem["separation_density"], "separation_m",
-                                                "m", "pdf_per_m", bem["points"])
-    tables["bem_stress"] = _histogram_table(task.stress_edges[VOLTAGE], bem["stress_density"], "adhesive_stress_pa",
-                                            "pa", "pdf_per_pa", bem["points"])
+    tables["bem_separation"] = _histogram_table(separation_edges(resolution), bem["separation_density"],
+                                                "separation_m", "m", "pdf_per_m", bem["points"])
+    tables["bem_stress"] = _histogram_table(stress_edges(resolution, VOLTAGE), bem["stress_density"],
+                                            "adhesive_stress_pa", "pa", "pdf_per_pa", bem["points"])
     tables["weights"] = weight_rows(solution, bem, surface_statistics(realisations, resolution), resolution)
     return tables
 
