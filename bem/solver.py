@@ -59,8 +59,12 @@ force-balance error ``|<sigma_c> - <sigma_adh> - p_ext| / scale``.  A run that s
 silent.
 
 Performance: a step is two FFT pairs plus some fifteen elementwise passes over the grid (work
-arrays are reused between steps); the FFTs took 62-72 % of the solve time in
-``benchmarks/bench_rmd.py`` (256 to 4096 nodes per side), a step about three pairs.  Set
+arrays are reused between steps; ``pi += alpha f`` and the displacement-control corrections are
+single BLAS ``daxpy`` passes, and displacement control keeps the free mask as a float array for
+its dot products); the FFTs took 62-72 % of the solve time in ``benchmarks/bench_rmd.py`` (256
+to 4096 nodes per side), a step about three pairs.  Each remaining pass is memory-bound (about
+0.3-0.6 ms at 1024 x 1024, against about 10 ms for a pair), so numpy cannot bring a step much
+below three pairs without fusing passes in compiled code.  Set
 ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use
 the cores through ``workers``.  From
 2048 x 2048 on, glibc serves every array with fresh ``mmap`` pages whose page faults cost as
@@ -76,6 +80,7 @@ from typing import Iterator, NamedTuple
 
 import numpy as np
 from scipy import fft, optimize
+from scipy.linalg import blas
 
 from persson import __version__
 from persson._validation import require_positive
@@ -154,12 +159,30 @@ def _scalar_inverse(function, target: float) -> float:
                                  xtol=1e-14 * low, rtol=4.0 * np.finfo(float).eps))
 
 
+def _add_scaled(target: np.ndarray, source: np.ndarray, factor: float) -> None:
+    """``target += factor * source`` in one pass (BLAS daxpy on the flat views, no temporary).
+
+    Both arrays are C-contiguous float64 work arrays of the solver, so daxpy writes in place.
+    """
+    blas.daxpy(source.ravel(), target.ravel(), a=factor)
+
+
 def _stop(nodes: np.ndarray, landing: float, gap, momentum, velocity) -> None:
     """Put the listed nodes (flat indices) at the gap ``landing`` (m) with zero momentum and velocity."""
     if nodes.size:
         gap.ravel()[nodes] = landing
         momentum.ravel()[nodes] = 0.0
         velocity.ravel()[nodes] = 0.0
+
+
+def _free_mean(values: np.ndarray, free: np.ndarray, free_weights: np.ndarray, empty: float) -> float:
+    """Mean of ``values`` over the ``free`` nodes (``empty`` if there are none).
+
+    Writes ``free`` as 0.0 / 1.0 into the float work array ``free_weights`` on the way.
+    """
+    np.copyto(free_weights, free)
+    count = np.count_nonzero(free)
+    return float(np.vdot(values, free_weights)) / count if count else empty
 
 
 def _heavy_ball(bound: float) -> tuple[float, float]:
@@ -190,12 +213,14 @@ class _HardWallRule:
     def initial_gap(self, gap: np.ndarray) -> np.ndarray:
         return np.maximum(gap, 0.0, out=gap)
 
-    def evaluate(self, gap, demand, external_pressure, guess) -> _Evaluation:
+    def evaluate(self, gap, demand, external_pressure, guess, free_weights) -> _Evaluation:
         """Forces for the gap ``g`` and the elastic demand ``K[g + h_e] + sigma_adh`` (Pa).
 
         ``external_pressure`` None means displacement control: it is then the multiplier that
-        zeroes the net force on the free nodes, and ``guess`` (its last value, Pa) sorts the
-        nodes.  The returned force array is reused by the next call.
+        zeroes the net force on the free nodes, ``guess`` (its last value, Pa) sorts the
+        nodes, and the float work array ``free_weights`` receives the free mask as 0.0 / 1.0
+        (a float dot product is faster than one with a bool array).  The returned force array
+        is reused by the next call.
         """
         if external_pressure is not None:
             guess = external_pressure
@@ -212,8 +237,7 @@ class _HardWallRule:
             dynamic = np.logical_or(free, plastic, out=self._dynamic)
             force.ravel()[np.flatnonzero(plastic)] += self.hardness
         if external_pressure is None:
-            count = np.count_nonzero(free)
-            external_pressure = float(np.vdot(force, free)) / count if count else guess
+            external_pressure = _free_mean(force, free, free_weights, guess)
             force -= external_pressure
         force *= dynamic
         return _Evaluation(force, dynamic, free, float(np.vdot(force, force)), external_pressure)
@@ -277,7 +301,7 @@ class _SmoothWallRule:
     def initial_gap(self, gap: np.ndarray) -> np.ndarray:
         return np.maximum(gap, self.lowest_gap if self.hardness is None else self.floor, out=gap)
 
-    def evaluate(self, gap, demand, external_pressure, guess) -> _Evaluation:
+    def evaluate(self, gap, demand, external_pressure, guess, free_weights) -> _Evaluation:
         """As :meth:`_HardWallRule.evaluate`; held nodes are listed (flat indices) for :meth:`settle`."""
         flat = gap.ravel()
         near = np.flatnonzero(flat < self.reach)
@@ -298,8 +322,7 @@ class _SmoothWallRule:
         free.fill(True)
         free.ravel()[still] = False
         if external_pressure is None:
-            count = np.count_nonzero(free)
-            external_pressure = float(np.vdot(imbalance, free)) / count if count else guess
+            external_pressure = _free_mean(imbalance, free, free_weights, guess)
         imbalance -= external_pressure
         residual_sq = float(np.vdot(imbalance, imbalance))
         dynamic = self._dynamic
@@ -570,9 +593,11 @@ class RMDSolver:
         stiffness, mass_weights = kernel.stiffness, self._mass_weights
         shape, workers = kernel.shape, kernel.workers
         nodes = gap.size
+        gap = np.ascontiguousarray(gap)  # updated in place through its flat view (_add_scaled)
         electro = self.electroadhesion
         momentum = np.zeros(shape)
         velocity = np.zeros(shape)
+        free_weights = None if mean_separation is None else np.empty(shape)
         alpha, beta = _heavy_ball(bound)
         recent_quotients: list[float] = []
         previous = None  # (<v, f_old>, <v, pi>) of the last move
@@ -591,7 +616,7 @@ class RMDSolver:
                 adhesive = electro.stress(rule.separation(gap))
                 adhesion_mean = float(np.mean(adhesive))
                 demand += adhesive
-            evaluation = rule.evaluate(gap, demand, mean_pressure, external)
+            evaluation = rule.evaluate(gap, demand, mean_pressure, external, free_weights)
             external = evaluation.external_pressure
             scale = abs(external) + adhesion_mean
             residual = np.sqrt(evaluation.residual_sq / nodes) / scale if scale > 0 else (
@@ -612,9 +637,8 @@ class RMDSolver:
                 if converged or step == max_steps:
                     break
             force, dynamic = evaluation.force, evaluation.dynamic
-            force *= alpha
             momentum *= beta
-            momentum += force  # held nodes keep zero momentum: the rules zero it when they stop
+            _add_scaled(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop
             spectrum = fft.rfft2(momentum, workers=workers)
             spectrum *= mass_weights
             velocity = fft.irfft2(spectrum, s=shape, workers=workers, overwrite_x=True)
@@ -622,13 +646,13 @@ class RMDSolver:
             if mean_separation is not None:  # keep <u> fixed: no net motion of the free nodes
                 free_count = np.count_nonzero(evaluation.free)
                 if free_count:
-                    velocity -= (float(np.vdot(velocity, evaluation.free)) / free_count) * evaluation.free
+                    _add_scaled(velocity, free_weights, -float(np.vdot(velocity, free_weights)) / free_count)
             gap += velocity
             if mean_separation is not None and free_count:  # restore <u> = u_bar exactly
                 deficit = mean_separation * nodes - float(np.sum(rule.separation(gap)))
-                gap += (deficit / free_count) * evaluation.free
+                _add_scaled(gap, free_weights, deficit / free_count)
             rule.settle(gap, momentum, velocity, evaluation, demand)
-            previous = (float(np.vdot(velocity, force)) / alpha, float(np.vdot(velocity, momentum)))
+            previous = (float(np.vdot(velocity, force)), float(np.vdot(velocity, momentum)))
         return _Relaxed(gap, demand, external, history, converged, balance, bound)
 
     def _force_balance(self, gap, demand, external, scale) -> float:
