@@ -51,7 +51,8 @@ def _as_grid_shape(n) -> tuple[int, int]:
     return int(values[0]), int(values[1])
 
 
-def wavevector_magnitudes(shape: tuple[int, int], size: tuple[float, float]) -> np.ndarray:
+def wavevector_magnitudes(shape: tuple[int, int], size: tuple[float, float],
+                          offset: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     """``|q|`` (1/m) on the half-spectrum grid of ``scipy.fft.rfft2`` for a periodic cell.
 
     Parameters
@@ -60,14 +61,18 @@ def wavevector_magnitudes(shape: tuple[int, int], size: tuple[float, float]) -> 
         Nodes per axis.
     size : (float, float)
         Cell lengths in m along each axis.
+    offset : (float, float)
+        Shift of every wavevector along each axis, in units of the lattice spacing
+        ``2 pi / L_i`` (default none; used to sample points inside each lattice cell).
 
     Returns
     -------
     numpy.ndarray
-        Array of shape ``(shape[0], shape[1] // 2 + 1)``; the entry ``[0, 0]`` is the mean mode, 0.
+        Array of shape ``(shape[0], shape[1] // 2 + 1)``; without offset the entry ``[0, 0]`` is
+        the mean mode, 0.
     """
-    qx = 2.0 * np.pi * fft.fftfreq(shape[0], d=size[0] / shape[0])
-    qy = 2.0 * np.pi * fft.rfftfreq(shape[1], d=size[1] / shape[1])
+    qx = 2.0 * np.pi * (fft.fftfreq(shape[0], d=size[0] / shape[0]) + offset[0] / size[0])
+    qy = 2.0 * np.pi * (fft.rfftfreq(shape[1], d=size[1] / shape[1]) + offset[1] / size[1])
     return np.hypot(qx[:, None], qy[None, :])
 
 
@@ -251,14 +256,9 @@ def _cell_averaged_psd(psd, shape: tuple[int, int], lengths: tuple[float, float]
     The cell of the lattice point ``(q_x, q_y)`` is ``[q_x +- dq_x/2] x [q_y +- dq_y/2]`` with
     ``dq_i = 2 pi / L_i``; the cell of ``q = 0`` is left out (the mean height is zero).
     """
-    qx = 2.0 * np.pi * np.fft.fftfreq(shape[0], d=lengths[0] / shape[0])
-    qy = 2.0 * np.pi * np.fft.rfftfreq(shape[1], d=lengths[1] / shape[1])
-    dqx, dqy = 2.0 * np.pi / lengths[0], 2.0 * np.pi / lengths[1]
     offsets = (np.arange(_CELL_SUBDIVISIONS) + 0.5) / _CELL_SUBDIVISIONS - 0.5
-    total = np.zeros((shape[0], qy.size))
-    for ox in offsets:
-        for oy in offsets:
-            total += _point_sampled_psd(psd, np.hypot((qx + ox * dqx)[:, None], (qy + oy * dqy)[None, :]))
+    total = sum(_point_sampled_psd(psd, wavevector_magnitudes(shape, lengths, (ox, oy)))
+                for ox in offsets for oy in offsets)
     total /= _CELL_SUBDIVISIONS**2
     total[0, 0] = 0.0
     return total
