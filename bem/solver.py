@@ -88,6 +88,7 @@ from persson._validation import require_positive
 from .interactions import CONTACT_STRESS_FRACTION, HardWall, InteractionLaw
 from .kernel import SpectralKernel
 from .state import ContactState, ConvergenceError, ConvergenceWarning
+from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting
 from .surface import Surface
 
 __all__ = ["RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
@@ -392,10 +393,15 @@ class RMDSolver:
         Surface hardness ``p_pl`` in Pa (> 0); None (default): purely elastic.
     workers : int
         FFT worker threads (``scipy.fft``; -1 uses all cores).
+    precision : {"mixed", "double"}
+        ``"mixed"`` (default): the mass-weighting and the stress increments between exact
+        re-evaluations run in float32 (:mod:`bem.transforms`; about half the cost of a step, the
+        converged state exact to float64).  ``"double"``: every transform in float64 (the
+        reference the mixed mode is tested against).
     """
 
     def __init__(self, surface: Surface, solid, interaction=HardWall(), electroadhesion=None,
-                 hardness: float | None = None, workers: int = -1):
+                 hardness: float | None = None, workers: int = -1, precision: str = "mixed"):
         if not isinstance(surface, Surface):
             raise ValueError(f"surface must be a bem.surface.Surface, got {type(surface).__name__}")
         if not (isinstance(interaction, HardWall) or isinstance(interaction, InteractionLaw)):
@@ -407,6 +413,9 @@ class RMDSolver:
             hardness = float(hardness)
         if not isinstance(workers, numbers.Integral) or workers == 0:
             raise ValueError(f"workers must be a nonzero int (negative: all cores), got {workers!r}")
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {sorted(PRECISIONS)}, got {precision!r}")
+        self.precision = precision
         self.surface = surface
         self.solid = solid
         self.interaction = interaction
@@ -589,38 +598,45 @@ class RMDSolver:
 
     def _relax(self, gap, height_stress, mean_pressure, mean_separation, tol, max_steps, bound) -> _Relaxed:
         """Damped mass-weighted dynamics of the gap until the force residual is below ``tol``."""
-        kernel, rule = self._kernel, self._rule
-        stiffness, mass_weights = kernel.stiffness, self._mass_weights
-        shape, workers = kernel.shape, kernel.workers
+        rule, shape, electro = self._rule, self._kernel.shape, self.electroadhesion
         nodes = gap.size
         gap = np.ascontiguousarray(gap)  # updated in place through its flat view (_add_scaled)
-        electro = self.electroadhesion
         momentum = np.zeros(shape)
         velocity = np.zeros(shape)
         free_weights = None if mean_separation is None else np.empty(shape)
+        stress_field = ElasticStress(self._kernel, height_stress, self.precision)
+        weighting = MassWeighting(self._mass_weights, self._kernel, self.precision)
+        demand_buffer = None if electro is None else np.empty(shape)
+
+        def measure(exact: bool, guess: float):
+            """Demanded stress, forces, pressure scale and relative residual at the current gap."""
+            demand = stress_field.exact(gap) if exact else stress_field.incremental(gap)
+            adhesion_mean = 0.0
+            if electro is not None:
+                adhesive = electro.stress(rule.separation(gap))
+                adhesion_mean = float(np.mean(adhesive))
+                demand = np.add(demand, adhesive, out=demand_buffer)
+            evaluation = rule.evaluate(gap, demand, mean_pressure, guess, free_weights)
+            scale = abs(evaluation.external_pressure) + adhesion_mean
+            residual = np.sqrt(evaluation.residual_sq / nodes) / scale if scale > 0 else (
+                0.0 if evaluation.residual_sq == 0 else np.inf)
+            return demand, evaluation, scale, residual
+
         alpha, beta = _heavy_ball(bound)
         recent_quotients: list[float] = []
         previous = None  # (<v, f_old>, <v, pi>) of the last move
         history = []
         external = 0.0 if mean_pressure is None else mean_pressure
+        residual_stress = np.inf  # rms force imbalance of the last evaluation (Pa)
         converged = False
         balance = np.inf
-        evaluation = None
         for step in range(max_steps + 1):
-            spectrum = fft.rfft2(gap, workers=workers)
-            spectrum *= stiffness
-            demand = fft.irfft2(spectrum, s=shape, workers=workers, overwrite_x=True)
-            demand += height_stress
-            adhesion_mean = 0.0
-            if electro is not None:
-                adhesive = electro.stress(rule.separation(gap))
-                adhesion_mean = float(np.mean(adhesive))
-                demand += adhesive
-            evaluation = rule.evaluate(gap, demand, mean_pressure, external, free_weights)
+            exact = step == max_steps or stress_field.rounding_error >= REFRESH_FRACTION * residual_stress
+            demand, evaluation, scale, residual = measure(exact, external)
+            if residual < tol and not exact:  # convergence is judged on the exact stress only
+                demand, evaluation, scale, residual = measure(True, external)
             external = evaluation.external_pressure
-            scale = abs(external) + adhesion_mean
-            residual = np.sqrt(evaluation.residual_sq / nodes) / scale if scale > 0 else (
-                0.0 if evaluation.residual_sq == 0 else np.inf)
+            residual_stress = np.sqrt(evaluation.residual_sq / nodes)
             history.append(residual)
             if previous is not None and previous[1] > 0:
                 quotient = (previous[0] - float(np.vdot(velocity, evaluation.force))) / previous[1]
@@ -639,10 +655,7 @@ class RMDSolver:
             force, dynamic = evaluation.force, evaluation.dynamic
             momentum *= beta
             _add_scaled(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop
-            spectrum = fft.rfft2(momentum, workers=workers)
-            spectrum *= mass_weights
-            velocity = fft.irfft2(spectrum, s=shape, workers=workers, overwrite_x=True)
-            velocity *= dynamic
+            weighting.apply(momentum, dynamic, out=velocity)
             if mean_separation is not None:  # keep <u> fixed: no net motion of the free nodes
                 free_count = np.count_nonzero(evaluation.free)
                 if free_count:
@@ -653,7 +666,7 @@ class RMDSolver:
                 _add_scaled(gap, free_weights, deficit / free_count)
             rule.settle(gap, momentum, velocity, evaluation, demand)
             previous = (float(np.vdot(velocity, force)), float(np.vdot(velocity, momentum)))
-        return _Relaxed(gap, demand, external, history, converged, balance, bound)
+        return _Relaxed(gap, np.array(demand), external, history, converged, balance, bound)
 
     def _force_balance(self, gap, demand, external, scale) -> float:
         """``|<sigma_c> - <sigma_adh> - p_ext| / scale`` for the current gap."""
@@ -682,6 +695,7 @@ class RMDSolver:
             "interaction": self.interaction,
             "electroadhesion": self.electroadhesion,
             "hardness": self.hardness,
+            "precision": self.precision,
             "control": "pressure" if mean_pressure is not None else "separation",
             "target": mean_pressure if mean_pressure is not None else mean_separation,
             "tol": tol,

@@ -77,7 +77,7 @@ def fft_pair_seconds(n: int, repeats: int = 8) -> float:
 
 
 def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
-    """Total time in the pocketfft r2c/c2r kernels and the number of r2c calls of a profile."""
+    """Total time in the pocketfft r2c/c2r kernels (both precisions) and the number of r2c calls."""
     stats = pstats.Stats(profile).stats
     seconds, calls = 0.0, 0
     for (_, _, name), (_, primitive_calls, total_time, _, _) in stats.items():
@@ -87,12 +87,12 @@ def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
     return seconds, calls
 
 
-def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
+def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool) -> dict:
     from bem.interactions import LennardJonesWall
     from bem.solver import RMDSolver
 
     surface, solid, pressure = make_problem(n)
-    pair = fft_pair_seconds(n)
+    pair_before = fft_pair_seconds(n)
     start = time.perf_counter()
     solver = RMDSolver(surface, solid)
     setup = time.perf_counter() - start
@@ -101,15 +101,22 @@ def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
     with profile:
         state = solver.solve_pressure(pressure, tol=TOLERANCE)
     seconds = time.perf_counter() - start
-    fft_seconds, fft_pairs = fft_seconds_in(profile)
+    pair = 0.5 * (pair_before + fft_pair_seconds(n))  # the unit, timed around the solve
+    fft_seconds, fft_calls = fft_seconds_in(profile)
     steps = max(state.n_steps, 1)
     result = {
         "n": n, "steps": state.n_steps, "converged": state.converged, "seconds": seconds,
         "setup_seconds": setup, "fft_pair_seconds": pair, "step_cost_pairs": seconds / steps / pair,
-        "fft_pairs": fft_pairs, "fft_share": fft_seconds / seconds,
-        "step_cost_pairs_in_solve": seconds / steps / (fft_seconds / fft_pairs),
+        "fft_calls": fft_calls, "fft_share": fft_seconds / seconds,
         "area_fraction": state.area_fraction, "residual": state.residual,
     }
+    if with_double:
+        start = time.perf_counter()
+        double = RMDSolver(surface, solid, precision="double").solve_pressure(pressure, tol=TOLERANCE)
+        result.update(double_seconds=time.perf_counter() - start, double_steps=double.n_steps,
+                      double_pressure_difference=float(
+                          np.linalg.norm(state.contact_pressure - double.contact_pressure)
+                          / np.linalg.norm(double.contact_pressure)))
     if with_lj:
         start = time.perf_counter()
         smooth = RMDSolver(surface, solid, interaction=LennardJonesWall()).solve_pressure(
@@ -133,7 +140,7 @@ def run_child(n: int, with_cg: bool, with_lj: bool) -> dict:
 
 
 def format_table(rows: list[dict]) -> str:
-    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'in-solve':>8} "
+    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'f64/mix':>7} "
               f"{'FFT %':>5} {'peak MiB':>9} "
               f"{'CG its':>6} {'CG s':>8} {'CG/RMD':>7} {'dA':>9} {'dp/p':>9} {'du/hrms':>9} "
               f"{'LJ steps':>8} {'LJ/HW':>6}")
@@ -142,10 +149,11 @@ def format_table(rows: list[dict]) -> str:
         cg = (f"{row['cg_iterations']:>6d} {row['cg_seconds']:>8.2f} {row['cg_seconds'] / row['seconds']:>7.2f} "
               f"{row['area_fraction'] - row['cg_area_fraction']:>9.1e} {row['pressure_difference']:>9.1e} "
               f"{row['gap_difference']:>9.1e}") if "cg_seconds" in row else f"{'-':>6} {'-':>8} {'-':>7} {'-':>9} {'-':>9} {'-':>9}"
+        double = (f"{row['double_seconds'] / row['seconds']:>7.2f}" if "double_seconds" in row else f"{'-':>7}")
         lj = (f"{row['lj_steps']:>8d} {row['lj_seconds'] / row['seconds']:>6.2f}"
               if "lj_seconds" in row else f"{'-':>8} {'-':>6}")
         lines.append(f"{row['n']:>5d} {row['steps']:>5d} {row['seconds']:>8.2f} {row['fft_pair_seconds'] * 1e3:>8.2f} "
-                     f"{row['step_cost_pairs']:>9.2f} {row['step_cost_pairs_in_solve']:>8.2f} "
+                     f"{row['step_cost_pairs']:>9.2f} {double} "
                      f"{100 * row['fft_share']:>5.0f} {row['peak_rss_mib']:>9.0f} {cg} {lj}")
     return "\n".join(lines)
 
@@ -161,9 +169,12 @@ def main(argv=None) -> int:
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--with-cg", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--with-lj", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--double-max", type=int, default=1024,
+                        help="largest N also solved with precision='double' (all transforms in float64)")
+    parser.add_argument("--with-double", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child is not None:
-        print(json.dumps(run_child(args.child, args.with_cg, args.with_lj)))
+        print(json.dumps(run_child(args.child, args.with_cg, args.with_lj, args.with_double)))
         return 0
     rows = []
     for n in args.sizes:
@@ -172,6 +183,8 @@ def main(argv=None) -> int:
             command.append("--with-cg")
         if n <= args.lj_max:
             command.append("--with-lj")
+        if n <= args.double_max:
+            command.append("--with-double")
         environment = dict(os.environ, OPENBLAS_NUM_THREADS="1")
         if not args.default_malloc:
             environment.update(MALLOC_SETTINGS)

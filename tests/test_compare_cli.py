@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import os
 import pickle
 import subprocess
 import sys
@@ -315,3 +316,15 @@ def test_dask_executor_runs_or_says_how_to_install_dask():
     else:
         with open_executor(RunConfig(executor="dask", jobs=1)) as pool:
             assert list(pool.map(_square, range(3))) == [0, 1, 4]
+
+
+def test_list_into_a_closed_pipe_ends_without_traceback():
+    """``python -m compare list | head -0``: the reader has gone; no BrokenPipeError trace."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader left before anything was written
+    try:
+        writer = subprocess.run([sys.executable, "-m", "compare", "list"], stdout=write_end,
+                                stderr=subprocess.PIPE, text=True, cwd=Path(__file__).resolve().parents[1])
+    finally:
+        os.close(write_end)
+    assert "Traceback" not in writer.stderr and "BrokenPipe" not in writer.stderr

@@ -1,0 +1,142 @@
+"""The two spectral operators of an RMD step, in mixed precision (SI eqs. A3, A6).
+
+An RMD step applies two convolutions on the periodic grid (see :mod:`bem.solver`):
+
+* the elastic stress of the gap, ``K[g + h_e] = F^-1[ M_zz^-1 F[g + h_e] ]`` (SI eq. A3 inverted),
+  whose accuracy sets the force residual and therefore the converged state;
+* the mass-weighting of the momentum, ``F^-1[ M_zz F[pi] ]`` (Fourier masses proportional to the
+  stiffness), which only sets the search direction of the damped dynamics.
+
+Single-precision transforms cost 0.4-0.6 of a double-precision pair (``scipy.fft``, measured in
+``benchmarks/bench_rmd.py``).  :class:`MassWeighting` therefore works in float32 throughout: a
+relative error of about 1e-7 in the direction changes neither the fixed point nor the number of
+steps (the same step counts and residuals to three digits in the benchmark).  :class:`ElasticStress`
+is mixed: an exact float64 evaluation at a *reference* gap ``g_r``, and in between the float32
+increment ``K[g - g_r]`` added to it.  The rounding error of the increment is about
+``ROUNDING_FACTOR * eps32 * rms(K[g - g_r])``, small compared to the residual as long as the gap
+stays near the reference; the solver re-evaluates exactly (a new reference) when that estimate
+reaches ``REFRESH_FRACTION`` of the current residual, and always before it accepts convergence, so
+the returned state is exact to float64 and the criterion is never judged on a rounded stress.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import fft
+
+from .kernel import SpectralKernel
+
+__all__ = ["ElasticStress", "MassWeighting", "PRECISIONS", "ROUNDING_FACTOR", "REFRESH_FRACTION"]
+
+PRECISIONS = {"mixed": np.float32, "double": np.float64}
+"""Working precision of the inexpensive transforms for each solver ``precision`` option
+(``"double"`` runs every transform in float64: the reference for the mixed mode)."""
+
+ROUNDING_FACTOR = 10.0
+"""Bound on the rms rounding error of an rfft2/irfft2 convolution in units of the machine epsilon of
+its precision times the rms of its output (pocketfft's error grows like ``log N``; 10 covers grids up to 2^20 per side)."""
+
+REFRESH_FRACTION = 1e-2
+"""The stress is re-evaluated in float64 once its estimated rounding error reaches this fraction of
+the rms force residual."""
+
+
+class MassWeighting:
+    """``v = mask * F^-1[ m(q) F[pi] ]`` in float32, with ``m`` the Fourier mass weights (m/Pa).
+
+    Parameters
+    ----------
+    weights : numpy.ndarray
+        Mass weights on the rfft2 half-spectrum grid, m/Pa (the compliance ``M_zz``; the mean mode
+        as the solver chooses it).
+    kernel : SpectralKernel
+        Grid shape and FFT workers.
+    precision : {"mixed", "double"}
+        Key of :data:`PRECISIONS`: float32 (default) or float64 transforms.
+    """
+
+    def __init__(self, weights: np.ndarray, kernel: SpectralKernel, precision: str = "mixed"):
+        dtype = PRECISIONS[precision]
+        self._weights = np.asarray(weights, dtype=dtype)
+        self._shape, self._workers = kernel.shape, kernel.workers
+        self._input = np.empty(kernel.shape, dtype=dtype)
+
+    def apply(self, momentum: np.ndarray, mask: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """Write ``mask * F^-1[m F[momentum]]`` (m per step) into the float64 array ``out``.
+
+        Parameters
+        ----------
+        momentum : numpy.ndarray
+            Momentum field (Pa per unit time step), float64.
+        mask : numpy.ndarray
+            Boolean mask of the nodes that move.
+        out : numpy.ndarray
+            Float64 output array of the grid's shape.
+        """
+        np.copyto(self._input, momentum, casting="same_kind")
+        spectrum = fft.rfft2(self._input, workers=self._workers)
+        spectrum *= self._weights
+        return np.multiply(fft.irfft2(spectrum, s=self._shape, workers=self._workers, overwrite_x=True),
+                           mask, out=out)
+
+
+class ElasticStress:
+    """The stress ``K[g] + sigma_h`` (Pa) that holds a gap ``g`` (m): exact at a reference, float32 increments.
+
+    ``sigma_h = K[h_e]`` is the stress of the heights (fixed during a solve) and ``K = 1/M_zz`` the
+    kernel's stiffness (zero mean mode, SI eq. A3).
+
+    Parameters
+    ----------
+    kernel : SpectralKernel
+        Stiffness on the rfft2 grid (Pa/m) and FFT workers.
+    height_stress : numpy.ndarray
+        ``K[h_e]`` in Pa on the grid.
+    precision : {"mixed", "double"}
+        Key of :data:`PRECISIONS`: the precision of the increments (float32 by default).
+
+    Attributes
+    ----------
+    rounding_error : float
+        Estimated rms rounding error (Pa) of the last value returned; 0 after :meth:`exact`.
+    """
+
+    def __init__(self, kernel: SpectralKernel, height_stress: np.ndarray, precision: str = "mixed"):
+        dtype = PRECISIONS[precision]
+        self._kernel = kernel
+        self._height_stress = height_stress
+        self._stiffness = np.asarray(kernel.stiffness, dtype=dtype)
+        self._reference_gap = np.empty(kernel.shape)
+        self._reference = np.empty(kernel.shape)
+        self._value = np.empty(kernel.shape)
+        self._difference = np.empty(kernel.shape, dtype=dtype)
+        self._epsilon = float(np.finfo(dtype).eps)
+        self.rounding_error = np.inf
+
+    def exact(self, gap: np.ndarray) -> np.ndarray:
+        """``K[g] + sigma_h`` in float64 (one double-precision pair); ``g`` becomes the reference.
+
+        The returned array is owned by this object and valid until the next call.
+        """
+        kernel = self._kernel
+        spectrum = kernel.forward(gap)
+        spectrum *= kernel.stiffness
+        np.add(kernel.backward(spectrum), self._height_stress, out=self._reference)
+        np.copyto(self._reference_gap, gap)
+        self.rounding_error = 0.0
+        return self._reference
+
+    def incremental(self, gap: np.ndarray) -> np.ndarray:
+        """``K[g_r] + sigma_h`` plus the increment ``K[g - g_r]`` (one single-precision pair by default).
+
+        Needs a previous :meth:`exact` call.  The returned array is owned by this object and valid
+        until the next call; :attr:`rounding_error` estimates its error.
+        """
+        kernel = self._kernel
+        np.subtract(gap, self._reference_gap, out=self._difference, casting="same_kind")
+        spectrum = fft.rfft2(self._difference, workers=kernel.workers)
+        spectrum *= self._stiffness
+        # Parseval on the half spectrum (each column but the first and last stands for two)
+        increment_rms = np.sqrt(2.0 * float(np.vdot(spectrum, spectrum).real)) / self._difference.size
+        self.rounding_error = ROUNDING_FACTOR * self._epsilon * increment_rms
+        increment = fft.irfft2(spectrum, s=kernel.shape, workers=kernel.workers, overwrite_x=True)
+        return np.add(self._reference, increment, out=self._value)

@@ -1,0 +1,103 @@
+"""Tests of the mixed-precision spectral operators of the RMD step (bem.transforms).
+
+References: the float64 convolutions of bem.kernel (the operators in double precision) and the
+solver run with precision="double".
+"""
+import numpy as np
+import pytest
+
+from bem.kernel import SpectralKernel
+from bem.solver import RMDSolver
+from bem.surface import random_surface
+from bem.transforms import ElasticStress, MassWeighting
+from persson.solids import HalfSpace, Layer, LayeredSolid
+from persson.spectrum import SelfAffinePSD
+
+CELL = 1e-3
+SHAPE = (96, 64)
+SKIN = LayeredSolid([Layer(40e6, 0.49, 20e-6)], HalfSpace(2e6, 0.49))
+
+
+@pytest.fixture(scope="module")
+def kernel():
+    return SpectralKernel.from_solid(SKIN, SHAPE, (CELL, CELL * SHAPE[1] / SHAPE[0]))
+
+
+def rms(field):
+    return float(np.sqrt(np.mean(np.square(field))))
+
+
+def test_mass_weighting_matches_double_precision(kernel):
+    rng = np.random.default_rng(3)
+    momentum = rng.standard_normal(SHAPE) * 1e4
+    mask = rng.random(SHAPE) > 0.1
+    weights = kernel.compliance.copy()
+    weights[0, 0] = kernel.max_compliance
+    expected = kernel.backward(kernel.forward(momentum) * weights) * mask
+    out = np.empty(SHAPE)
+    mixed = MassWeighting(weights, kernel).apply(momentum, mask, out=out)
+    assert mixed is out and out.dtype == np.float64
+    assert rms(mixed - expected) < 1e-6 * rms(expected)
+    assert rms(mixed - expected) > 0  # it is float32
+    double = MassWeighting(weights, kernel, precision="double").apply(momentum, mask, out=np.empty(SHAPE))
+    np.testing.assert_allclose(double, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+
+
+def test_exact_stress_is_the_kernel_stress(kernel):
+    rng = np.random.default_rng(4)
+    gap = rng.random(SHAPE) * 1e-6
+    height_stress = rng.standard_normal(SHAPE) * 1e4
+    field = ElasticStress(kernel, height_stress)
+    np.testing.assert_allclose(field.exact(gap), kernel.stress(gap) + height_stress, rtol=0, atol=1e-9)
+    assert field.rounding_error == 0.0
+
+
+@pytest.mark.parametrize("size", [1e-3, 1e-9])
+def test_incremental_stress_error_is_within_its_estimate(kernel, size):
+    """Near the reference the float32 increment errs by far less than the increment, and by less
+    than the estimate the solver uses to decide when to re-evaluate exactly."""
+    rng = np.random.default_rng(5)
+    reference = rng.random(SHAPE) * 1e-6
+    gap = reference + size * 1e-6 * rng.standard_normal(SHAPE)
+    height_stress = rng.standard_normal(SHAPE) * 1e4
+    field = ElasticStress(kernel, height_stress)
+    field.exact(reference)
+    increment = kernel.stress(gap - reference)
+    value = field.incremental(gap)
+    error = rms(value - (kernel.stress(gap) + height_stress))
+    # the float64 reference itself rounds at the level of eps64 times the stress
+    floor = 1e-14 * rms(kernel.stress(reference) + height_stress)
+    assert error <= field.rounding_error + floor
+    assert field.rounding_error < 1e-5 * rms(increment)
+
+
+@pytest.fixture(scope="module")
+def rough():
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / CELL, q_cutoff=64 * np.pi / CELL / 2,
+                        q_min=2 * np.pi / CELL, rms_slope=0.5)
+    return random_surface(psd, 64, CELL, rng=11)
+
+
+@pytest.mark.parametrize("control", ["pressure", "separation"])
+def test_mixed_precision_solve_matches_double_precision(rough, control):
+    pressure = 0.05 * SKIN.effective_modulus(1e4) * rough.rms_slope()
+    states = {}
+    for precision in ("mixed", "double"):
+        solver = RMDSolver(rough, SKIN, precision=precision)
+        if control == "pressure":
+            states[precision] = solver.solve_pressure(pressure, tol=1e-10)
+        else:
+            states[precision] = solver.solve(0.3 * rough.rms_height(), tol=1e-10)
+    mixed, double = states["mixed"], states["double"]
+    assert mixed.converged and double.converged
+    assert abs(mixed.n_steps - double.n_steps) <= 2
+    assert np.array_equal(mixed.contact, double.contact)
+    scale = rms(double.contact_pressure)
+    assert rms(mixed.contact_pressure - double.contact_pressure) < 1e-8 * scale
+    assert mixed.mean_pressure == pytest.approx(double.mean_pressure, rel=1e-9)
+    assert mixed.parameters["precision"] == "mixed"
+
+
+def test_unknown_precision_is_rejected(rough):
+    with pytest.raises(ValueError, match="precision"):
+        RMDSolver(rough, SKIN, precision="half")
