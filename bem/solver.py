@@ -37,10 +37,16 @@ velocity Verlet in momentum form (heavy-ball):
 
 with ``P`` the mask of dynamic nodes and Fourier masses ``1/M_zz(q)``: the mass of each mode is
 its stiffness, so the free dynamics is preconditioned by the compliance (one more FFT pair;
-every step costs two pairs).  The held nodes are not mass-weighted: they are projected (the
-hard wall clips ``g`` at 0 and zeroes the momentum of nodes that hit it).  The mean mode gets the
-compliance of the longest wavelength on the grid (load control), or is fixed by projecting out
-the mean velocity of the free nodes and restoring ``<u> = u_bar`` exactly (displacement control).
+every step costs two pairs, both computed in mixed precision, see :mod:`bem.transforms`).  The
+held nodes are not mass-weighted: they are projected (the hard wall clips ``g`` at 0 and zeroes
+the momentum of nodes that hit it).  Under load control the mean mode is the rigid approach of
+the surfaces, whose stiffness is that of the contact, not of the solid: its compliance is
+``MEAN_MODE_FACTOR`` over the stiffness of a rigid approach against the held nodes, updated every
+``MEAN_MODE_INTERVAL`` steps, and at least the compliance of the longest wavelength.  With the
+longest wavelength's compliance alone the mean mode is far softer than the spectrum floor at small
+contact (0.25 % contact on the calibrated finger spectrum: 749 steps at 256 x 256 instead of 64).  Under
+displacement control the mean mode is fixed by projecting out the mean velocity of the free
+nodes and restoring ``<u> = u_bar`` exactly.
 
 With time step 1 the constant damping is ``beta = ((sqrt L - sqrt mu)/(sqrt L + sqrt mu))^2`` and
 the step ``alpha = 4 / (sqrt L + sqrt mu)^2`` (optimal heavy-ball for a spectrum in ``[mu, L]``).
@@ -58,13 +64,14 @@ force-balance error ``|<sigma_c> - <sigma_adh> - p_ext| / scale``.  A run that s
 (or raises :class:`ConvergenceError` with ``raise_on_failure=True``): non-convergence is never
 silent.
 
-Performance: a step is two FFT pairs plus some fifteen elementwise passes over the grid (work
-arrays are reused between steps; ``pi += alpha f`` and the displacement-control corrections are
-single BLAS ``daxpy`` passes, and displacement control keeps the free mask as a float array for
-its dot products); the FFTs took 62-72 % of the solve time in ``benchmarks/bench_rmd.py`` (256
-to 4096 nodes per side), a step about three pairs.  Each remaining pass is memory-bound (about
-0.3-0.6 ms at 1024 x 1024, against about 10 ms for a pair), so numpy cannot bring a step much
-below three pairs without fusing passes in compiled code.  Set
+Performance: a step is two single-precision FFT pairs (together about 1.4 double-precision
+pairs) plus some fifteen elementwise passes over the grid (work arrays are reused between steps;
+``pi += alpha f`` and the displacement-control corrections are single BLAS ``daxpy`` passes, and
+displacement control keeps the free mask as a float array for its dot products).  In
+``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.5-3.2
+double-precision pairs (256 to 2048 nodes per side).  Each remaining pass is memory-bound (about
+0.9 ms at 1024 x 1024 on the 2-core reference machine, against about 10 ms for a double pair),
+and the passes are what keeps a step above two pairs: numpy cannot fuse them.  Set
 ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use
 the cores through ``workers``.  From
 2048 x 2048 on, glibc serves every array with fresh ``mmap`` pages whose page faults cost as
@@ -88,10 +95,10 @@ from persson._validation import require_positive
 from .interactions import CONTACT_STRESS_FRACTION, HardWall, InteractionLaw
 from .kernel import SpectralKernel
 from .state import ContactState, ConvergenceError, ConvergenceWarning
-from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting
+from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting, contact_stiffness
 from .surface import Surface
 
-__all__ = ["RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
+__all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
 
 logger = logging.getLogger(__name__)
 
@@ -117,6 +124,17 @@ BOUND_WINDOW = 20
 
 STIFF_WALL_FACTOR = 3.0
 """A smooth law stiffer than this times the stiffest elastic mode is solved node by node."""
+
+MEAN_MODE_FACTOR = 2.0
+"""Load control: the mean mode's compliance is ``MEAN_MODE_FACTOR`` over the stiffness of a rigid
+approach against the held nodes (:func:`bem.transforms.contact_stiffness`, which overestimates the
+relaxed contact stiffness by a factor 0.7-3), and at least that of the longest wavelength.
+Steps at 256 x 256 (calibrated finger spectrum at 1 and 10 times p0, 0 and 100 V; the benchmark
+surface at 1, 10 and 40 % contact) for factors 1 / 2 / 3 / 4: 34-165 / 32-99 / 33-118 / 37-126,
+against 34-749 with the longest wavelength's compliance alone (749 at 0.25 % contact)."""
+
+MEAN_MODE_INTERVAL = 8
+"""Steps between updates of the mean mode's compliance (one single-precision rfft2 each)."""
 
 REACH_FRACTION = 1e-14
 """A smooth law is taken as zero where its stress is below this fraction of its stress at the
@@ -423,7 +441,7 @@ class RMDSolver:
         self.hardness = hardness
         self._kernel = SpectralKernel.from_solid(solid, surface.shape, surface.size, int(workers))
         self._heights = surface.heights - np.mean(surface.heights)
-        # mass-weighting: the mean mode gets the compliance of the longest wavelength
+        # mass-weighting: the mean mode starts from the compliance of the longest wavelength
         self._mass_weights = self._kernel.compliance.copy()
         self._mass_weights[0, 0] = self._kernel.max_compliance
         if isinstance(interaction, HardWall):
@@ -652,6 +670,10 @@ class RMDSolver:
                 converged = residual < tol and balance < tol
                 if converged or step == max_steps:
                     break
+            if mean_pressure is not None and step % MEAN_MODE_INTERVAL == 0:
+                stiffness = contact_stiffness(~evaluation.dynamic, self._kernel)
+                compliance = MEAN_MODE_FACTOR / stiffness if stiffness > 0 else 0.0
+                weighting.set_mean_weight(max(self._kernel.max_compliance, compliance))
             force, dynamic = evaluation.force, evaluation.dynamic
             momentum *= beta
             _add_scaled(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop

@@ -25,7 +25,7 @@ from scipy import fft
 
 from .kernel import SpectralKernel
 
-__all__ = ["ElasticStress", "MassWeighting", "PRECISIONS", "ROUNDING_FACTOR", "REFRESH_FRACTION"]
+__all__ = ["ElasticStress", "MassWeighting", "contact_stiffness", "PRECISIONS", "ROUNDING_FACTOR", "REFRESH_FRACTION"]
 
 PRECISIONS = {"mixed": np.float32, "double": np.float64}
 """Working precision of the inexpensive transforms for each solver ``precision`` option
@@ -59,6 +59,10 @@ class MassWeighting:
         self._weights = np.asarray(weights, dtype=dtype)
         self._shape, self._workers = kernel.shape, kernel.workers
         self._input = np.empty(kernel.shape, dtype=dtype)
+
+    def set_mean_weight(self, weight: float) -> None:
+        """Set the mass weight of the mean mode (m/Pa, > 0); the solver adapts it under load control."""
+        self._weights[0, 0] = weight
 
     def apply(self, momentum: np.ndarray, mask: np.ndarray, out: np.ndarray) -> np.ndarray:
         """Write ``mask * F^-1[m F[momentum]]`` (m per step) into the float64 array ``out``.
@@ -140,3 +144,29 @@ class ElasticStress:
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * increment_rms
         increment = fft.irfft2(spectrum, s=kernel.shape, workers=kernel.workers, overwrite_x=True)
         return np.add(self._reference, increment, out=self._value)
+
+
+def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
+    """Stiffness per nominal area (Pa/m) of a rigid approach of the free surface, the held nodes fixed.
+
+    The Rayleigh quotient ``<1_Q, K 1_Q> / N`` of the indicator ``1_Q`` of the held nodes (the
+    restoring force on the free nodes when all of them move by the same distance is
+    ``-K[1_F] = K[1_Q]`` on the free nodes, summed: ``<1_Q, K 1_Q>``), by Parseval from one
+    single-precision ``rfft2`` of the mask.  It bounds the contact stiffness ``dp/du_bar`` of the
+    relaxed surface from above (measured ratios 0.3-0.6 on random surfaces from 0.2 to 10 % contact,
+    1.4 at 40 %).
+
+    Parameters
+    ----------
+    held : numpy.ndarray
+        Boolean mask of the held (contact) nodes.
+    kernel : SpectralKernel
+        Stiffness ``1/M_zz`` on the rfft2 grid (Pa/m).
+    """
+    spectrum = fft.rfft2(held.astype(np.float32), workers=kernel.workers)
+    power = spectrum.real.astype(float) ** 2 + spectrum.imag.astype(float) ** 2
+    columns = np.full(power.shape[1], 2.0)  # each column but the first (and the Nyquist) stands for two
+    columns[0] = 1.0
+    if kernel.shape[1] % 2 == 0:
+        columns[-1] = 1.0
+    return float(np.sum(power * kernel.stiffness * columns)) / held.size ** 2

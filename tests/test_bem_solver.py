@@ -398,3 +398,22 @@ def test_non_convergence_is_reported(rough, load):
         with pytest.raises(ConvergenceError) as failure:
             solver.solve_pressure(load, max_steps=2, raise_on_failure=True)
     assert not failure.value.state.converged
+
+
+def test_small_contact_under_load_control_converges_fast():
+    """At 0.5 % contact the mean mode (the rigid approach) is as soft as the contact, not as the
+    longest wavelength: with its compliance set from the contact stiffness the load-controlled
+    solve needs few steps (461 without), and it lands on the displacement-controlled state at its
+    separation."""
+    calibrated = persson.presets.calibrated_psd()  # as the 64^2 grid of one roll-off wavelength carries it
+    cell = 2 * np.pi / calibrated.q_rolloff
+    psd = SelfAffinePSD(hurst=calibrated.hurst, q_rolloff=calibrated.q_rolloff, q_cutoff=64 * np.pi / cell,
+                        q_min=calibrated.q_min, C0=calibrated.C0)
+    surface = random_surface(psd, 64, cell, rng=3, sampling="cell")
+    skin = persson.presets.finger_skin()
+    state = RMDSolver(surface, skin).solve_pressure(persson.presets.NOMINAL_PRESSURE)
+    assert state.converged and state.area_fraction < 0.01
+    assert state.n_steps < 100
+    controlled = RMDSolver(surface, skin).solve(state.mean_separation)
+    assert controlled.mean_pressure == pytest.approx(persson.presets.NOMINAL_PRESSURE, rel=1e-6)
+    assert np.array_equal(controlled.contact, state.contact)

@@ -81,7 +81,7 @@ def test_s11_maps_obey_the_hard_wall_and_the_dc_maxwell_stress(s11):
     side = int(info.side_nodes)
     assert side == round(s11_bem_maps.PATCH_FRACTION * info.grid_nodes) and len(patch) == side**2
     contact = patch.in_contact.to_numpy(bool)
-    assert contact.any() and (~contact).any()
+    assert contact.any()  # at 400 V the tiny cell is 99.8 % in contact: the patch may have no free node
     assert np.all(patch.separation_m[contact] == 0) and np.all(patch.contact_pressure_pa[contact] > 0)
     assert np.all(patch.contact_pressure_pa[~contact] == 0) and np.all(patch.separation_m[~contact] > 0)
     np.testing.assert_allclose(patch.adhesive_stress_pa, dc_stress(400.0, patch.separation_m), rtol=1e-8)

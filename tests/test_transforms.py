@@ -9,7 +9,7 @@ import pytest
 from bem.kernel import SpectralKernel
 from bem.solver import RMDSolver
 from bem.surface import random_surface
-from bem.transforms import ElasticStress, MassWeighting
+from bem.transforms import ElasticStress, MassWeighting, contact_stiffness
 from persson.solids import HalfSpace, Layer, LayeredSolid
 from persson.spectrum import SelfAffinePSD
 
@@ -69,6 +69,17 @@ def test_incremental_stress_error_is_within_its_estimate(kernel, size):
     floor = 1e-14 * rms(kernel.stress(reference) + height_stress)
     assert error <= field.rounding_error + floor
     assert field.rounding_error < 1e-5 * rms(increment)
+
+
+@pytest.mark.parametrize("shape", [(96, 64), (64, 63)])
+def test_contact_stiffness_is_the_real_space_rayleigh_quotient(shape):
+    """Parseval on the half spectrum (odd and even last axes) against <1_Q, K 1_Q> / N in real space."""
+    kernel = SpectralKernel.from_solid(SKIN, shape, (CELL, CELL * shape[1] / shape[0]))
+    held = np.random.default_rng(6).random(shape) < 0.05
+    indicator = held.astype(float)
+    expected = float(np.vdot(indicator, kernel.stress(indicator))) / held.size
+    assert contact_stiffness(held, kernel) == pytest.approx(expected, rel=1e-5)
+    assert contact_stiffness(np.zeros(shape, dtype=bool), kernel) == 0.0
 
 
 @pytest.fixture(scope="module")

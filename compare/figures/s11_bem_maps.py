@@ -423,12 +423,18 @@ def _draw_map(fig: Figure, ax, patch: pd.DataFrame, width: float, column: str, l
         hidden = patch.in_contact.to_numpy().reshape(side, side) == grey_in_contact
     shown = np.ma.masked_array(values, mask=hidden | (values <= 0))
     positive = shown.compressed()
-    norm = colors.LogNorm(np.percentile(positive, LOWEST_COLOUR_PERCENTILE), positive.max())
     extent = (0.0, width * 1e6, 0.0, width * 1e6)
-    image = ax.imshow(shown, origin="lower", cmap=_masked_in_grey(cmap), norm=norm, extent=extent,
-                      interpolation="nearest")
     ax.set_xlabel("$x$ ($\\mu$m)")
     ax.set_ylabel("$y$ ($\\mu$m)")
+    if positive.size == 0:  # e.g. the separation where the whole patch is in contact
+        ax.imshow(shown, origin="lower", cmap=_masked_in_grey(cmap), extent=extent, interpolation="nearest")
+        ax.set_title(label, fontsize="medium")
+        ax.text(0.5, 0.5, "no node to colour\n(grey: all masked)", transform=ax.transAxes, ha="center",
+                va="center", fontsize="small")
+        return
+    norm = colors.LogNorm(np.percentile(positive, LOWEST_COLOUR_PERCENTILE), positive.max())
+    image = ax.imshow(shown, origin="lower", cmap=_masked_in_grey(cmap), norm=norm, extent=extent,
+                      interpolation="nearest")
     bar = fig.colorbar(image, ax=ax, location="top", label=label, extend="min", shrink=0.9)
     ticks = log_ticks(norm.vmin, norm.vmax)
     bar.set_ticks(ticks, labels=[_power_label(t) for t in ticks])
