@@ -6,10 +6,13 @@ rms slope 1) on an N x N periodic grid, half-space, nominal pressure ``p0 / (E* 
 peak resident memory (``resource.getrusage``) is its own.  Per size the child measures, in the
 same process:
 
-* the wall time of one rfft2 + irfft2 pair on the grid (the unit of "step cost");
-* the RMD hard-wall solve under load control (steps, seconds; seconds per step in FFT pairs, both
-  against the separately timed pair and against the pair time inside the solve from a cProfile
-  of it, which is robust to other load on the machine; the share of the solve spent in FFTs);
+* the wall time of one float64 rfft2 + irfft2 pair on the grid (the unit of "step cost"; the
+  fastest of 20, before and after the solves);
+* the RMD hard-wall solve under load control (steps, seconds (fastest of 3 up to 1024 x 1024);
+  seconds per step in pairs; the share of the solve spent in the FFT kernels, both precisions,
+  from a cProfile of the first solve);
+* optionally the same solve with ``precision="double"`` (every transform in float64), as the time
+  ratio double / mixed, and the difference of the two pressure fields;
 * optionally the Polonsky-Keer CG reference (iterations, seconds, and the differences of the
   two solutions: contact area, pressure field, separation field);
 * optionally the Lennard-Jones wall (default parameters, warm-started from the hard-wall state),
@@ -17,7 +20,7 @@ same process:
 
 Usage::
 
-    python benchmarks/bench_rmd.py --sizes 256 512 1024 2048 4096 --cg-max 1024 --lj-max 2048
+    python benchmarks/bench_rmd.py --sizes 256 512 1024 2048 4096 --cg-max 1024 --lj-max 2048 --double-max 2048
 
 ``OPENBLAS_NUM_THREADS=1`` is set before numpy is imported; the FFTs use all cores (workers=-1).
 The children also run with ``MALLOC_MMAP_THRESHOLD_`` and ``MALLOC_TRIM_THRESHOLD_`` at 1 GiB:
@@ -49,6 +52,7 @@ SOLID_ARGS = (40e6, 0.49)  # Young's modulus (Pa), Poisson ratio: a stratum-corn
 PRESSURE_RATIO = 0.05  # p0 / (E* h')
 TOLERANCE = 1e-8
 SEED = 2018
+SOLVE_REPEATS = 3  # solves per size up to 1024 x 1024 (the fastest is reported)
 
 
 def make_problem(n: int):
@@ -64,8 +68,12 @@ def make_problem(n: int):
     return surface, solid, pressure
 
 
-def fft_pair_seconds(n: int, repeats: int = 8) -> float:
-    """Median wall time of one rfft2 + irfft2 pair on an n x n grid (workers=-1)."""
+def fft_pair_seconds(n: int, repeats: int = 20) -> float:
+    """Fastest of ``repeats`` wall times of one float64 rfft2 + irfft2 pair on an n x n grid (workers=-1).
+
+    The minimum, not the median: on a shared machine the pair time spreads by up to 50 % between
+    runs, and the least disturbed repetition is the reproducible unit.
+    """
     field = np.random.default_rng(0).standard_normal((n, n))
     times = []
     for _ in range(repeats + 1):
@@ -73,7 +81,17 @@ def fft_pair_seconds(n: int, repeats: int = 8) -> float:
         spectrum = fft.rfft2(field, workers=-1)
         fft.irfft2(spectrum, s=field.shape, workers=-1, overwrite_x=True)
         times.append(time.perf_counter() - start)
-    return float(np.median(times[1:]))
+    return float(np.min(times[1:]))
+
+
+def best_seconds(function, repeats: int) -> float:
+    """Fastest wall time of ``repeats`` calls of ``function`` (inf for none)."""
+    times = [np.inf]
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return float(min(times))
 
 
 def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
@@ -101,7 +119,9 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool) -> dict:
     with profile:
         state = solver.solve_pressure(pressure, tol=TOLERANCE)
     seconds = time.perf_counter() - start
-    pair = 0.5 * (pair_before + fft_pair_seconds(n))  # the unit, timed around the solve
+    repeats = SOLVE_REPEATS - 1 if n <= 1024 else 0  # best of a few, like the pair
+    seconds = min(seconds, best_seconds(lambda: solver.solve_pressure(pressure, tol=TOLERANCE), repeats))
+    pair = min(pair_before, fft_pair_seconds(n))  # the unit, timed around the solves
     fft_seconds, fft_calls = fft_seconds_in(profile)
     steps = max(state.n_steps, 1)
     result = {
@@ -111,9 +131,10 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool) -> dict:
         "area_fraction": state.area_fraction, "residual": state.residual,
     }
     if with_double:
-        start = time.perf_counter()
-        double = RMDSolver(surface, solid, precision="double").solve_pressure(pressure, tol=TOLERANCE)
-        result.update(double_seconds=time.perf_counter() - start, double_steps=double.n_steps,
+        double_solver = RMDSolver(surface, solid, precision="double")
+        double = double_solver.solve_pressure(pressure, tol=TOLERANCE)
+        double_seconds = best_seconds(lambda: double_solver.solve_pressure(pressure, tol=TOLERANCE), repeats + 1)
+        result.update(double_seconds=double_seconds, double_steps=double.n_steps,
                       double_pressure_difference=float(
                           np.linalg.norm(state.contact_pressure - double.contact_pressure)
                           / np.linalg.norm(double.contact_pressure)))

@@ -10,6 +10,7 @@ log axes where the SI uses them; theory drawn as lines (:data:`THEORY`), simulat
 """
 from __future__ import annotations
 
+import logging
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
@@ -113,6 +114,24 @@ def save_figure(fig: Figure, path_without_suffix: Path) -> tuple[Path, Path]:
     base.parent.mkdir(parents=True, exist_ok=True)
     png, pdf = base.with_name(base.name + ".png"), base.with_name(base.name + ".pdf")
     fig.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None})
-    fig.savefig(pdf, format="pdf", metadata={"CreationDate": None, "ModDate": None,
-                                             "Producer": None, "Creator": None})
+    with _quiet_font_subsetting():
+        fig.savefig(pdf, format="pdf", metadata={"CreationDate": None, "ModDate": None,
+                                                 "Producer": None, "Creator": None})
     return png, pdf
+
+
+@contextmanager
+def _quiet_font_subsetting() -> Iterator[None]:
+    """Silence fontTools' warnings while matplotlib subsets fonts into a PDF.
+
+    The DejaVu fonts shipped with matplotlib carry 'created'/'modified' dates of 0 in their
+    ``head`` table, and fontTools logs "timestamp seems very low" for each subset; the message
+    says nothing about our figures.  The logger's level is restored afterwards.
+    """
+    font_logger = logging.getLogger("fontTools")
+    level = font_logger.level
+    font_logger.setLevel(logging.ERROR)
+    try:
+        yield
+    finally:
+        font_logger.setLevel(level)

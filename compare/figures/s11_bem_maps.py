@@ -509,5 +509,5 @@ def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
     stress.set_xlabel("electroadhesive stress $\\sigma$ (Pa)")
     stress.set_ylabel("$P_\\sigma(\\sigma)$ (1/Pa)")
     stress.set_title("(B)", loc="left")
-    stress.legend(loc="upper left")
+    stress.legend(loc="center left")
     return fig
