@@ -40,11 +40,12 @@ its stiffness, so the free dynamics is preconditioned by the compliance (one mor
 every step costs two pairs, both computed in mixed precision, see :mod:`bem.transforms`).  The
 held nodes are not mass-weighted: they are projected (the hard wall clips ``g`` at 0 and zeroes
 the momentum of nodes that hit it).  Under load control the mean mode is the rigid approach of
-the surfaces, whose stiffness is that of the contact, not of the solid: its compliance is
+the surfaces, whose stiffness is that of the contact, not of the solid: its compliance is the
+smaller of Persson's inverse contact stiffness ``MEAN_MODE_HEIGHT_FACTOR h_rms / p`` and
 ``MEAN_MODE_FACTOR`` over the stiffness of a rigid approach against the held nodes, updated every
 ``MEAN_MODE_INTERVAL`` steps, and at least the compliance of the longest wavelength.  With the
 longest wavelength's compliance alone the mean mode is far softer than the spectrum floor at small
-contact (0.25 % contact on the calibrated finger spectrum: 749 steps at 256 x 256 instead of 64).  Under
+contact (0.21 % contact on the calibrated finger spectrum: 1106 steps at 512 x 512 instead of 74).  Under
 displacement control the mean mode is fixed by projecting out the mean velocity of the free
 nodes and restoring ``<u> = u_bar`` exactly.
 
@@ -68,8 +69,9 @@ Performance: a step is two single-precision FFT pairs (together about 1.4 double
 pairs) plus some fifteen elementwise passes over the grid (work arrays are reused between steps;
 ``pi += alpha f`` and the displacement-control corrections are single BLAS ``daxpy`` passes, and
 displacement control keeps the free mask as a float array for its dot products).  In
-``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.5-3.2
-double-precision pairs (256 to 2048 nodes per side).  Each remaining pass is memory-bound (about
+``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-3.6
+double-precision pairs (256 to 4096 nodes per side; 2.5-3.0 at 1024 x 1024 over three runs, the pair
+time itself spreading by up to 50 % between runs).  Each remaining pass is memory-bound (about
 0.9 ms at 1024 x 1024 on the 2-core reference machine, against about 10 ms for a double pair),
 and the passes are what keeps a step above two pairs: numpy cannot fuse them.  Set
 ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use
@@ -98,7 +100,7 @@ from .state import ContactState, ConvergenceError, ConvergenceWarning
 from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting, contact_stiffness
 from .surface import Surface
 
-__all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
+__all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_HEIGHT_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
 
 logger = logging.getLogger(__name__)
 
@@ -125,13 +127,20 @@ BOUND_WINDOW = 20
 STIFF_WALL_FACTOR = 3.0
 """A smooth law stiffer than this times the stiffest elastic mode is solved node by node."""
 
-MEAN_MODE_FACTOR = 2.0
-"""Load control: the mean mode's compliance is ``MEAN_MODE_FACTOR`` over the stiffness of a rigid
-approach against the held nodes (:func:`bem.transforms.contact_stiffness`, which overestimates the
-relaxed contact stiffness by a factor 0.7-3), and at least that of the longest wavelength.
-Steps at 256 x 256 (calibrated finger spectrum at 1 and 10 times p0, 0 and 100 V; the benchmark
-surface at 1, 10 and 40 % contact) for factors 1 / 2 / 3 / 4: 34-165 / 32-99 / 33-118 / 37-126,
-against 34-749 with the longest wavelength's compliance alone (749 at 0.25 % contact)."""
+MEAN_MODE_HEIGHT_FACTOR = 0.5
+"""Load control: the mean mode's compliance is at most ``MEAN_MODE_HEIGHT_FACTOR * h_rms / p`` (m/Pa),
+the inverse contact stiffness ``gamma h_rms / p`` of Persson's law ``p ~ exp(-u_bar/(gamma h_rms))``
+for random roughness (gamma about 0.5)."""
+
+MEAN_MODE_FACTOR = 4.0
+"""... and at most ``MEAN_MODE_FACTOR`` over the stiffness of a rigid approach against the held nodes
+(:func:`bem.transforms.contact_stiffness`, 0.7-3 times the relaxed contact stiffness in the
+measurements), which caps the Persson estimate where it does not apply (a sinusoid near first
+contact, where it alone leaves the solve unconverged).  Steps with the rule (256^2 / 512^2): the
+calibrated finger spectrum at p0 (0.25 / 0.21 % contact) 47 / 74, at 10 p0 52 / 108, at 100 V
+77 / 100, the benchmark surface at 1, 10 and 40 % contact 44, 34, 39 / 64, 42, 54; with the
+longest wavelength's compliance alone 749 / 1106 at p0 and 453 / 936 at 100 V; with the
+rigid-approach bound alone (factor 2) 64 / 110."""
 
 MEAN_MODE_INTERVAL = 8
 """Steps between updates of the mean mode's compliance (one single-precision rfft2 each)."""
@@ -413,8 +422,8 @@ class RMDSolver:
         FFT worker threads (``scipy.fft``; -1 uses all cores).
     precision : {"mixed", "double"}
         ``"mixed"`` (default): the mass-weighting and the stress increments between exact
-        re-evaluations run in float32 (:mod:`bem.transforms`; about half the cost of a step, the
-        converged state exact to float64).  ``"double"``: every transform in float64 (the
+        re-evaluations run in float32 (:mod:`bem.transforms`; solves 1.25-1.56 times faster from
+        512 x 512 on, the converged state judged on a float64 stress).  ``"double"``: every transform in float64 (the
         reference the mixed mode is tested against).
     """
 
@@ -442,6 +451,7 @@ class RMDSolver:
         self._kernel = SpectralKernel.from_solid(solid, surface.shape, surface.size, int(workers))
         self._heights = surface.heights - np.mean(surface.heights)
         # mass-weighting: the mean mode starts from the compliance of the longest wavelength
+        self._height_rms = float(np.sqrt(np.mean(self._heights ** 2)))
         self._mass_weights = self._kernel.compliance.copy()
         self._mass_weights[0, 0] = self._kernel.max_compliance
         if isinstance(interaction, HardWall):
@@ -671,9 +681,7 @@ class RMDSolver:
                 if converged or step == max_steps:
                     break
             if mean_pressure is not None and step % MEAN_MODE_INTERVAL == 0:
-                stiffness = contact_stiffness(~evaluation.dynamic, self._kernel)
-                compliance = MEAN_MODE_FACTOR / stiffness if stiffness > 0 else 0.0
-                weighting.set_mean_weight(max(self._kernel.max_compliance, compliance))
+                weighting.set_mean_weight(self._mean_mode_compliance(~evaluation.dynamic, scale))
             force, dynamic = evaluation.force, evaluation.dynamic
             momentum *= beta
             _add_scaled(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop
@@ -689,6 +697,19 @@ class RMDSolver:
             rule.settle(gap, momentum, velocity, evaluation, demand)
             previous = (float(np.vdot(velocity, force)), float(np.vdot(velocity, momentum)))
         return _Relaxed(gap, np.array(demand), external, history, converged, balance, bound)
+
+    def _mean_mode_compliance(self, held: np.ndarray, pressure_scale: float) -> float:
+        """Mass weight (m/Pa) of the mean mode under load control: the inverse contact stiffness.
+
+        ``min(MEAN_MODE_HEIGHT_FACTOR h_rms / p, MEAN_MODE_FACTOR / k_c)`` with ``p`` the pressure
+        scale (Pa) and ``k_c`` the stiffness of a rigid approach against the ``held`` nodes
+        (:func:`bem.transforms.contact_stiffness`), and at least the longest wavelength's compliance.
+        """
+        compliance = MEAN_MODE_HEIGHT_FACTOR * self._height_rms / pressure_scale if pressure_scale > 0 else np.inf
+        stiffness = contact_stiffness(held, self._kernel)
+        if stiffness > 0:
+            compliance = min(compliance, MEAN_MODE_FACTOR / stiffness)
+        return max(self._kernel.max_compliance, compliance if np.isfinite(compliance) else 0.0)
 
     def _force_balance(self, gap, demand, external, scale) -> float:
         """``|<sigma_c> - <sigma_adh> - p_ext| / scale`` for the current gap."""

@@ -16,7 +16,7 @@ increment ``K[g - g_r]`` added to it.  The rounding error of the increment is ab
 ``ROUNDING_FACTOR * eps32 * rms(K[g - g_r])``, small compared to the residual as long as the gap
 stays near the reference; the solver re-evaluates exactly (a new reference) when that estimate
 reaches ``REFRESH_FRACTION`` of the current residual, and always before it accepts convergence, so
-the returned state is exact to float64 and the criterion is never judged on a rounded stress.
+the returned state carries a float64 stress and the criterion is never judged on a rounded one.
 """
 from __future__ import annotations
 
