@@ -98,7 +98,7 @@ from .interactions import CONTACT_STRESS_FRACTION, HardWall, InteractionLaw
 from .kernel import SpectralKernel
 from .state import ContactState, ConvergenceError, ConvergenceWarning
 from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting, contact_stiffness
-from .surface import Surface
+from .surface import Surface, half_spectrum_weights
 
 __all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_HEIGHT_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
 
@@ -606,11 +606,7 @@ class RMDSolver:
         """
         if mean_pressure is not None:
             kernel = self._kernel
-            weights = np.full(spectrum.shape[1], 2.0)
-            weights[0] = 1.0
-            if kernel.shape[1] % 2 == 0:
-                weights[-1] = 1.0
-            slope_spectrum = weights * kernel.wavevector**2 * np.abs(spectrum) ** 2
+            slope_spectrum = half_spectrum_weights(kernel.shape) * kernel.wavevector**2 * np.abs(spectrum) ** 2
             slope = np.sqrt(np.sum(slope_spectrum)) / heights.size
             modulus = 2.0 * np.sum(slope_spectrum * kernel.stiffness / np.maximum(kernel.wavevector, 1e-300))
             modulus /= max(np.sum(slope_spectrum), 1e-300)

@@ -26,7 +26,7 @@ from scipy import fft
 
 from persson._validation import as_rng, require_positive
 
-__all__ = ["Surface", "random_surface", "sinusoid", "sphere", "wavevector_magnitudes"]
+__all__ = ["Surface", "half_spectrum_weights", "random_surface", "sinusoid", "sphere", "wavevector_magnitudes"]
 
 
 def _as_cell_size(size, ndim: int) -> tuple[float, ...]:
@@ -49,6 +49,19 @@ def _as_grid_shape(n) -> tuple[int, int]:
     if min(values) < 2:
         raise ValueError(f"n must be >= 2 nodes along every axis, got {n!r}")
     return int(values[0]), int(values[1])
+
+
+def half_spectrum_weights(shape: tuple[int, int]) -> np.ndarray:
+    """Parseval weights of the ``rfft2`` half-spectrum columns of a real field on a grid of ``shape``.
+
+    Each column stands for itself and its mirror ``-q`` (weight 2), except the zero column and, on
+    an even last axis, the Nyquist column (weight 1): ``sum |f|^2 = sum_half w |F|^2 / N``.
+    """
+    weights = np.full(int(shape[1]) // 2 + 1, 2.0)
+    weights[0] = 1.0
+    if int(shape[1]) % 2 == 0:
+        weights[-1] = 1.0
+    return weights
 
 
 def wavevector_magnitudes(shape: tuple[int, int], size: tuple[float, float],
@@ -139,12 +152,8 @@ class Surface:
         modes count with their full weight at ``|q| = pi / spacing`` (the interpolant has half).
         """
         spectrum = fft.rfft2(self.heights, workers=-1) / self.heights.size
-        weights = np.full(spectrum.shape[1], 2.0)  # the rfft half counts each +-q pair once
-        weights[0] = 1.0
-        if self.shape[1] % 2 == 0:
-            weights[-1] = 1.0
         q2 = wavevector_magnitudes(self.shape, self.size) ** 2
-        return float(np.sqrt(np.sum(weights[None, :] * q2 * np.abs(spectrum) ** 2)))
+        return float(np.sqrt(np.sum(half_spectrum_weights(self.shape) * q2 * np.abs(spectrum) ** 2)))
 
 
 def _psd_parameters(psd) -> dict:

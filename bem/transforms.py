@@ -24,6 +24,7 @@ import numpy as np
 from scipy import fft
 
 from .kernel import SpectralKernel
+from .surface import half_spectrum_weights
 
 __all__ = ["ElasticStress", "MassWeighting", "contact_stiffness", "PRECISIONS", "ROUNDING_FACTOR", "REFRESH_FRACTION"]
 
@@ -139,7 +140,7 @@ class ElasticStress:
         np.subtract(gap, self._reference_gap, out=self._difference, casting="same_kind")
         spectrum = fft.rfft2(self._difference, workers=kernel.workers)
         spectrum *= self._stiffness
-        # Parseval on the half spectrum (each column but the first and last stands for two)
+        # Parseval on the half spectrum, every column counted twice: an upper estimate is enough here
         increment_rms = np.sqrt(2.0 * float(np.vdot(spectrum, spectrum).real)) / self._difference.size
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * increment_rms
         increment = fft.irfft2(spectrum, s=kernel.shape, workers=kernel.workers, overwrite_x=True)
@@ -152,9 +153,9 @@ def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
     The Rayleigh quotient ``<1_Q, K 1_Q> / N`` of the indicator ``1_Q`` of the held nodes (the
     restoring force on the free nodes when all of them move by the same distance is
     ``-K[1_F] = K[1_Q]`` on the free nodes, summed: ``<1_Q, K 1_Q>``), by Parseval from one
-    single-precision ``rfft2`` of the mask.  It bounds the contact stiffness ``dp/du_bar`` of the
-    relaxed surface from above (measured ratios 0.3-0.6 on random surfaces from 0.2 to 10 % contact,
-    1.4 at 40 %).
+    single-precision ``rfft2`` of the mask.  It is of the order of the contact stiffness
+    ``dp/du_bar`` of the relaxed surface: measured ``dp/du_bar`` over it 0.3-0.6 on random surfaces
+    from 0.2 to 10 % contact, 1.4 at 40 %, 0.5 for a sinusoid at 10 % contact.
 
     Parameters
     ----------
@@ -164,9 +165,5 @@ def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
         Stiffness ``1/M_zz`` on the rfft2 grid (Pa/m).
     """
     spectrum = fft.rfft2(held.astype(np.float32), workers=kernel.workers)
-    power = spectrum.real.astype(float) ** 2 + spectrum.imag.astype(float) ** 2
-    columns = np.full(power.shape[1], 2.0)  # each column but the first (and the Nyquist) stands for two
-    columns[0] = 1.0
-    if kernel.shape[1] % 2 == 0:
-        columns[-1] = 1.0
-    return float(np.sum(power * kernel.stiffness * columns)) / held.size ** 2
+    power = np.abs(spectrum).astype(float) ** 2
+    return float(np.sum(power * kernel.stiffness * half_spectrum_weights(kernel.shape))) / held.size ** 2

@@ -4,7 +4,7 @@ import warnings
 import numpy as np
 import pytest
 
-from bem.surface import Surface, random_surface, sinusoid, sphere, wavevector_magnitudes
+from bem.surface import Surface, half_spectrum_weights, random_surface, sinusoid, sphere, wavevector_magnitudes
 from persson.spectrum import SelfAffinePSD, psd_from_heights
 
 WAVELENGTH0 = 1e-3
@@ -286,3 +286,11 @@ def test_unknown_sampling_is_rejected():
     psd = SelfAffinePSD(hurst=0.8, q_rolloff=1e4, q_cutoff=1e5, h_rms=1e-6)
     with pytest.raises(ValueError, match="sampling"):
         random_surface(psd, 64, 2 * np.pi / 1e4, rng=1, sampling="mean")
+
+
+@pytest.mark.parametrize("shape", [(8, 6), (7, 5), (4, 1)])
+def test_half_spectrum_weights_satisfy_parseval(shape):
+    field = np.random.default_rng(1).standard_normal(shape)
+    spectrum = np.fft.rfft2(field)
+    half_sum = np.sum(half_spectrum_weights(shape) * np.abs(spectrum) ** 2) / field.size
+    assert half_sum == pytest.approx(np.sum(field**2), rel=1e-12)
