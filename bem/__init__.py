@@ -12,11 +12,11 @@ from .interactions import HardWall, InteractionLaw, LennardJonesWall
 from .kernel import SpectralKernel
 from .solver import RMDSolver
 from .state import ContactState, ConvergenceError, ConvergenceWarning, FieldHistogram
-from .surface import Surface, random_surface, sinusoid, sphere, wavevector_magnitudes
+from .surface import Surface, half_spectrum_weights, random_surface, sinusoid, sphere, wavevector_magnitudes
 
 __all__ = [
     "ContactState", "ConvergenceError", "ConvergenceWarning", "FieldHistogram", "HardWall",
     "InteractionLaw", "LennardJonesWall", "RMDSolver", "RandomContactTask", "SpectralKernel",
-    "Surface", "__version__", "random_surface", "reference", "run_ensemble", "sinusoid", "sphere",
-    "wavevector_magnitudes",
+    "Surface", "__version__", "half_spectrum_weights", "random_surface", "reference", "run_ensemble",
+    "sinusoid", "sphere", "wavevector_magnitudes",
 ]
