@@ -450,8 +450,8 @@ class RMDSolver:
         self.hardness = hardness
         self._kernel = SpectralKernel.from_solid(solid, surface.shape, surface.size, int(workers))
         self._heights = surface.heights - np.mean(surface.heights)
+        self._height_rms = surface.rms_height()  # m, for the load-controlled mean mode
         # mass-weighting: the mean mode starts from the compliance of the longest wavelength
-        self._height_rms = float(np.sqrt(np.mean(self._heights ** 2)))
         self._mass_weights = self._kernel.compliance.copy()
         self._mass_weights[0, 0] = self._kernel.max_compliance
         if isinstance(interaction, HardWall):

@@ -122,10 +122,7 @@ class ElasticStress:
 
         The returned array is owned by this object and valid until the next call.
         """
-        kernel = self._kernel
-        spectrum = kernel.forward(gap)
-        spectrum *= kernel.stiffness
-        np.add(kernel.backward(spectrum), self._height_stress, out=self._reference)
+        np.add(self._kernel.stress(gap), self._height_stress, out=self._reference)
         np.copyto(self._reference_gap, gap)
         self.rounding_error = 0.0
         return self._reference
