@@ -56,6 +56,11 @@ the free nodes is at least the inverse of their stiffness) with a margin for the
 upper bound ``L`` grows with the grid and is adapted on the fly from the Rayleigh quotient of the
 velocity, ``<v, -delta f> / <v, pi>``, raised by ``BOUND_MARGIN`` when it is exceeded and let
 decay by ``BOUND_DECAY`` per step towards ``BOUND_MARGIN`` times the largest recent quotient.
+Where the quotients underestimate ``L`` (a stiff layer on a soft base: the held patches pin the
+layer, and the top modes are clipped at the wall before they dominate the velocity) the dynamics
+turns chaotic without making progress; after ``STALL_STEPS * sqrt(L / mu)`` steps without
+halving its best residual the solver doubles ``L``, keeps it as a floor and restarts from rest
+(``ContactState.restarts`` counts these).
 
 Convergence: the rms over all nodes of the force imbalance (dynamic nodes: ``f``; held
 smooth-law nodes: ``sigma_c(u) - p``) divided by the pressure scale ``|p_ext| + <sigma_adh>``
@@ -67,8 +72,10 @@ silent.
 
 Performance: a step is two single-precision FFT pairs (together about 1.4 double-precision
 pairs) plus some fifteen elementwise passes over the grid (work arrays are reused between steps;
-``pi += alpha f`` and the displacement-control corrections are single BLAS ``daxpy`` passes, and
-displacement control keeps the free mask as a float array for its dot products).  In
+in the mixed precision the momentum, the velocity and the masked force are float32 arrays, the
+force computed in float64 first since its terms cancel to the residual; ``pi += alpha f`` and
+the displacement-control corrections are single BLAS ``axpy`` passes, and displacement control
+keeps the free mask as a float array for its dot products).  In
 ``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-3.6
 double-precision pairs (256 to 4096 nodes per side; 2.5-3.0 at 1024 x 1024 over three runs, the pair
 time itself spreading by up to 50 % between runs).  Each remaining pass is memory-bound (about
@@ -100,7 +107,8 @@ from .state import ContactState, ConvergenceError, ConvergenceWarning
 from .transforms import PRECISIONS, REFRESH_FRACTION, ElasticStress, MassWeighting, contact_stiffness
 from .surface import Surface, half_spectrum_weights
 
-__all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_HEIGHT_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR", "STIFF_WALL_FACTOR"]
+__all__ = ["MEAN_MODE_FACTOR", "MEAN_MODE_HEIGHT_FACTOR", "MEAN_MODE_INTERVAL", "RMDSolver", "SPECTRUM_FLOOR",
+           "STALL_STEPS", "STIFF_WALL_FACTOR"]
 
 logger = logging.getLogger(__name__)
 
@@ -123,6 +131,22 @@ BOUND_DECAY = 0.98
 
 BOUND_WINDOW = 20
 """Number of recent Rayleigh quotients that floor the decay of ``L``."""
+
+STALL_PROGRESS = 0.5
+"""A step makes progress when its residual falls below this fraction of the best one so far."""
+
+STALL_STEPS = 8.0
+"""Without progress for ``STALL_STEPS * sqrt(L / mu)`` steps (at least ``STALL_MIN_STEPS``) the
+dynamics is taken as unstable: the Rayleigh quotients underestimate ``L`` (the top modes are
+clipped by the wall each time they grow, so they never dominate the velocity).  The solver then
+doubles ``L``, keeps it as a floor for the rest of the solve and restarts from rest (zero
+momentum).  Measured on a stiff layer over a soft base (E 40 / 10 MPa, 20 um, 1 mm cell, 256^2,
+17 % contact): 2899 chaotic steps without the rule; heavy-ball with the bound held at 242 from the
+start converges in 190.  A converging run halves its residual every few steps and never stalls
+(``sqrt(L/mu)`` is the e-folding time of the optimal heavy-ball)."""
+
+STALL_MIN_STEPS = 40
+"""Lower limit of the stall window (steps)."""
 
 STIFF_WALL_FACTOR = 3.0
 """A smooth law stiffer than this times the stiffest elastic mode is solved node by node."""
@@ -174,6 +198,7 @@ class _Relaxed(NamedTuple):
     converged: bool
     force_balance_error: float
     spectral_bound: float
+    restarts: int
 
 
 def _scalar_inverse(function, target: float) -> float:
@@ -187,12 +212,16 @@ def _scalar_inverse(function, target: float) -> float:
                                  xtol=1e-14 * low, rtol=4.0 * np.finfo(float).eps))
 
 
-def _add_scaled(target: np.ndarray, source: np.ndarray, factor: float) -> None:
-    """``target += factor * source`` in one pass (BLAS daxpy on the flat views, no temporary).
+_AXPY = {np.dtype(np.float32): blas.saxpy, np.dtype(np.float64): blas.daxpy}
 
-    Both arrays are C-contiguous float64 work arrays of the solver, so daxpy writes in place.
+
+def _add_scaled(target: np.ndarray, source: np.ndarray, factor: float) -> None:
+    """``target += factor * source`` in one pass (BLAS axpy on the flat views, no temporary).
+
+    Both arrays are C-contiguous work arrays of the solver of the same dtype (float32 or
+    float64), so axpy writes in place.
     """
-    blas.daxpy(source.ravel(), target.ravel(), a=factor)
+    _AXPY[target.dtype](source.ravel(), target.ravel(), a=factor)
 
 
 def _stop(nodes: np.ndarray, landing: float, gap, momentum, velocity) -> None:
@@ -229,9 +258,10 @@ class _HardWallRule:
 
     floor = 0.0  # separation of a node in contact / in plastic flow (m)
 
-    def __init__(self, hardness: float | None, shape: tuple[int, int]):
+    def __init__(self, hardness: float | None, shape: tuple[int, int], work_dtype=np.float64):
         self.hardness = hardness
         self._force = np.empty(shape)
+        self._work_force = np.empty(shape, dtype=work_dtype)
         self._free = np.empty(shape, dtype=bool)
         self._mask = np.empty(shape, dtype=bool)
         if hardness is not None:
@@ -246,9 +276,10 @@ class _HardWallRule:
 
         ``external_pressure`` None means displacement control: it is then the multiplier that
         zeroes the net force on the free nodes, ``guess`` (its last value, Pa) sorts the
-        nodes, and the float work array ``free_weights`` receives the free mask as 0.0 / 1.0
-        (a float dot product is faster than one with a bool array).  The returned force array
-        is reused by the next call.
+        nodes, and the float64 work array ``free_weights`` receives the free mask as 0.0 / 1.0
+        (a float dot product is faster than one with a bool array).  The force is computed in
+        float64 (its terms cancel to the residual) and returned masked in the work dtype of the
+        dynamics; the returned array is reused by the next call.
         """
         if external_pressure is not None:
             guess = external_pressure
@@ -267,7 +298,7 @@ class _HardWallRule:
         if external_pressure is None:
             external_pressure = _free_mean(force, free, free_weights, guess)
             force -= external_pressure
-        force *= dynamic
+        force = np.multiply(force, dynamic, out=self._work_force)
         return _Evaluation(force, dynamic, free, float(np.vdot(force, force)), external_pressure)
 
     def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
@@ -306,10 +337,12 @@ class _SmoothWallRule:
     stress has fallen to ``REACH_FRACTION`` of ``sigma_c(g_stiff)``; beyond it counts as zero.
     """
 
-    def __init__(self, law, hardness: float | None, max_elastic_stiffness: float, shape: tuple[int, int]):
+    def __init__(self, law, hardness: float | None, max_elastic_stiffness: float, shape: tuple[int, int],
+                 work_dtype=np.float64):
         self.law = law
         self.hardness = hardness
         self._force = np.empty(shape)
+        self._work_force = np.empty(shape, dtype=work_dtype)
         self._free = np.empty(shape, dtype=bool)
         self._dynamic = np.empty(shape, dtype=bool)
         threshold = STIFF_WALL_FACTOR * max_elastic_stiffness
@@ -356,8 +389,8 @@ class _SmoothWallRule:
         dynamic = self._dynamic
         dynamic.fill(True)
         dynamic.ravel()[held] = False
-        imbalance *= dynamic
-        return _Evaluation(imbalance, dynamic, free, residual_sq, external_pressure, held)
+        force = np.multiply(imbalance, dynamic, out=self._work_force)
+        return _Evaluation(force, dynamic, free, residual_sq, external_pressure, held)
 
     def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
         """Held nodes take the separation that carries the demanded stress; no node below the floor."""
@@ -455,9 +488,10 @@ class RMDSolver:
         self._mass_weights = self._kernel.compliance.copy()
         self._mass_weights[0, 0] = self._kernel.max_compliance
         if isinstance(interaction, HardWall):
-            self._rule = _HardWallRule(hardness, surface.shape)
+            self._rule = _HardWallRule(hardness, surface.shape, PRECISIONS[precision])
         else:
-            self._rule = _SmoothWallRule(interaction, hardness, self._kernel.max_stiffness, surface.shape)
+            self._rule = _SmoothWallRule(interaction, hardness, self._kernel.max_stiffness, surface.shape,
+                                         PRECISIONS[precision])
 
     # --- public API ------------------------------------------------------------------------
 
@@ -592,7 +626,7 @@ class RMDSolver:
         state = self._state(relaxed, heights, plastic, mean_pressure, mean_separation, tol)
         if not state.converged:
             message = (f"RMD stopped after {state.n_steps} steps: residual {state.residual:.3e}, force-balance "
-                       f"error {state.force_balance_error:.3e} (tol {tol:.1e})")
+                       f"error {state.force_balance_error:.3e} (tol {tol:.1e}), {state.restarts} stall restarts")
             if raise_on_failure:
                 raise ConvergenceError(message, state)
             warnings.warn(message, ConvergenceWarning, stacklevel=3)
@@ -625,9 +659,11 @@ class RMDSolver:
         rule, shape, electro = self._rule, self._kernel.shape, self.electroadhesion
         nodes = gap.size
         gap = np.ascontiguousarray(gap)  # updated in place through its flat view (_add_scaled)
-        momentum = np.zeros(shape)
-        velocity = np.zeros(shape)
-        free_weights = None if mean_separation is None else np.empty(shape)
+        work_dtype = PRECISIONS[self.precision]  # momentum, velocity and masked force
+        momentum = np.zeros(shape, dtype=work_dtype)
+        velocity = np.zeros(shape, dtype=work_dtype)
+        free_weights = None if mean_separation is None else np.empty(shape)  # float64, for <u> and the multiplier
+        free_work = free_weights if mean_separation is None or work_dtype == np.float64 else np.empty(shape, work_dtype)
         stress_field = ElasticStress(self._kernel, height_stress, self.precision)
         weighting = MassWeighting(self._mass_weights, self._kernel, self.precision)
         demand_buffer = None if electro is None else np.empty(shape)
@@ -647,6 +683,8 @@ class RMDSolver:
             return demand, evaluation, scale, residual
 
         alpha, beta = _heavy_ball(bound)
+        bound_floor = SPECTRUM_FLOOR * BOUND_MARGIN  # raised by stall restarts
+        best_residual, best_step, restarts = np.inf, 0, 0
         recent_quotients: list[float] = []
         previous = None  # (<v, f_old>, <v, pi>) of the last move
         history = []
@@ -668,9 +706,16 @@ class RMDSolver:
                 if quotient > bound:
                     bound = BOUND_MARGIN * quotient
                 elif quotient < bound / BOUND_MARGIN:
-                    bound = max(SPECTRUM_FLOOR * BOUND_MARGIN,
-                                bound * BOUND_DECAY, BOUND_MARGIN * max(recent_quotients))
+                    bound = max(bound_floor, bound * BOUND_DECAY, BOUND_MARGIN * max(recent_quotients))
                 alpha, beta = _heavy_ball(bound)
+            if residual < STALL_PROGRESS * best_residual:
+                best_residual, best_step = residual, step
+            elif step - best_step > max(STALL_MIN_STEPS, STALL_STEPS * np.sqrt(bound / SPECTRUM_FLOOR)):
+                bound_floor = bound = 2.0 * bound  # unstable: restart from rest with a larger bound
+                alpha, beta = _heavy_ball(bound)
+                momentum.fill(0.0)
+                best_residual, best_step, restarts = residual, step, restarts + 1
+                logger.debug("RMD step %d: no progress, restart with spectral bound %.3g", step, bound)
             if residual < tol or step == max_steps:
                 balance = self._force_balance(gap, demand, external, scale)
                 converged = residual < tol and balance < tol
@@ -685,14 +730,16 @@ class RMDSolver:
             if mean_separation is not None:  # keep <u> fixed: no net motion of the free nodes
                 free_count = np.count_nonzero(evaluation.free)
                 if free_count:
-                    _add_scaled(velocity, free_weights, -float(np.vdot(velocity, free_weights)) / free_count)
+                    if free_work is not free_weights:
+                        np.copyto(free_work, free_weights, casting="same_kind")
+                    _add_scaled(velocity, free_work, -float(np.vdot(velocity, free_work)) / free_count)
             gap += velocity
             if mean_separation is not None and free_count:  # restore <u> = u_bar exactly
                 deficit = mean_separation * nodes - float(np.sum(rule.separation(gap)))
                 _add_scaled(gap, free_weights, deficit / free_count)
             rule.settle(gap, momentum, velocity, evaluation, demand)
             previous = (float(np.vdot(velocity, force)), float(np.vdot(velocity, momentum)))
-        return _Relaxed(gap, np.array(demand), external, history, converged, balance, bound)
+        return _Relaxed(gap, np.array(demand), external, history, converged, balance, bound, restarts)
 
     def _mean_mode_compliance(self, held: np.ndarray, pressure_scale: float) -> float:
         """Mass weight (m/Pa) of the mean mode under load control: the inverse contact stiffness.
@@ -758,6 +805,7 @@ class RMDSolver:
             size=self.surface.size,
             solid=self.solid,
             parameters=parameters,
+            restarts=relaxed.restarts,
         )
 
 

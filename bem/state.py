@@ -117,6 +117,9 @@ class ContactState:
         Provenance: ``interaction``, ``electroadhesion``, ``hardness`` (Pa or None),
         ``control`` ("separation" or "pressure"), ``target`` (m or Pa), ``tol``, ``surface``
         (the surface metadata, seed included) and ``package_version``.
+    restarts : int
+        Times the relaxation stalled and was restarted from rest with a doubled spectral bound
+        (see ``bem.solver.STALL_STEPS``); 0 in a well-conditioned solve.
     """
 
     separation: np.ndarray
@@ -135,6 +138,7 @@ class ContactState:
     size: tuple[float, float]
     solid: object
     parameters: Mapping
+    restarts: int = 0
 
     def __post_init__(self):
         object.__setattr__(self, "parameters", MappingProxyType(dict(self.parameters)))
@@ -248,6 +252,7 @@ class ContactState:
             "residual": float(self.residual),
             "force_balance_error": float(self.force_balance_error),
             "spectral_bound": float(self.spectral_bound),
+            "restarts": int(self.restarts),
             "size": list(self.size),
             "shape": list(self.shape),
             "zero_fields": zero_fields,
@@ -286,6 +291,7 @@ class ContactState:
             size=tuple(header["size"]),
             solid=_rebuild(header["solid"]),
             parameters={key: _rebuild(value) for key, value in header["parameters"].items()},
+            restarts=header.get("restarts", 0),  # files written before 0.1.0's restart rule lack it
         )
 
 

@@ -59,26 +59,25 @@ class MassWeighting:
         dtype = PRECISIONS[precision]
         self._weights = np.asarray(weights, dtype=dtype)
         self._shape, self._workers = kernel.shape, kernel.workers
-        self._input = np.empty(kernel.shape, dtype=dtype)
 
     def set_mean_weight(self, weight: float) -> None:
         """Set the mass weight of the mean mode (m/Pa, > 0); the solver adapts it under load control."""
         self._weights[0, 0] = weight
 
     def apply(self, momentum: np.ndarray, mask: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """Write ``mask * F^-1[m F[momentum]]`` (m per step) into the float64 array ``out``.
+        """Write ``mask * F^-1[m F[momentum]]`` (m per step) into ``out``.
 
         Parameters
         ----------
         momentum : numpy.ndarray
-            Momentum field (Pa per unit time step), float64.
+            Momentum field (Pa per unit time step) in the dtype of the precision (float32 for
+            ``"mixed"``; another dtype is converted, at the cost of one more pass).
         mask : numpy.ndarray
             Boolean mask of the nodes that move.
         out : numpy.ndarray
-            Float64 output array of the grid's shape.
+            Output array of the grid's shape (float32 or float64).
         """
-        np.copyto(self._input, momentum, casting="same_kind")
-        spectrum = fft.rfft2(self._input, workers=self._workers)
+        spectrum = fft.rfft2(np.asarray(momentum, dtype=self._weights.dtype), workers=self._workers)
         spectrum *= self._weights
         return np.multiply(fft.irfft2(spectrum, s=self._shape, workers=self._workers, overwrite_x=True),
                            mask, out=out)

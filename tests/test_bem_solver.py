@@ -6,6 +6,7 @@ hardness, vanishing Lennard-Jones range), a second control mode or a second cont
 The Westergaard, Hertz, coated-sphere and Polonsky-Keer validations live in
 tests/test_bem_validation.py.
 """
+import dataclasses
 import itertools
 import logging
 import warnings
@@ -336,9 +337,11 @@ def test_save_load_round_trip(tmp_path, rough, load):
     for name in ("separation", "contact_pressure", "adhesive_stress", "displacement", "plastic_displacement",
                  "contact", "plastic", "residual_history"):
         np.testing.assert_array_equal(getattr(loaded, name), getattr(state, name))
-    for name in ("converged", "n_steps", "residual", "force_balance_error", "spectral_bound", "size",
+    for name in ("converged", "n_steps", "residual", "force_balance_error", "spectral_bound", "restarts", "size",
                  "mean_pressure", "area_fraction"):
         assert getattr(loaded, name) == getattr(state, name)
+    dataclasses.replace(state, restarts=2).save(path)  # a restarted solve keeps its count
+    assert ContactState.load(path).restarts == 2
     assert loaded.solid == SKIN
     assert loaded.parameters["interaction"] == law
     assert loaded.parameters["electroadhesion"] == electro

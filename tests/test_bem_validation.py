@@ -139,12 +139,13 @@ def test_coated_sphere_fig_s3b_sweep(a_over_r, n):
 
 # --- hard-wall RMD against Polonsky-Keer --------------------------------------------------------
 
-def check_against_polonsky_keer(n, solid):
+def check_against_polonsky_keer(n, solid, load=0.05):
+    """RMD and Polonsky-Keer CG on one surface at ``p = load * E_STAR * h'``; returns the RMD state."""
     cell = 1e-3
     psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / cell, q_cutoff=n * np.pi / cell / 2,
                         q_min=2 * np.pi / cell, h_rms=1e-6)
     surface = random_surface(psd, n, cell, rng=2018)
-    p_mean = 0.05 * E_STAR * surface.rms_slope()  # roughly 5-10 % contact
+    p_mean = load * E_STAR * surface.rms_slope()  # load 0.05: roughly 5-10 % contact
     reference = solve_hard_wall(surface, solid, p_mean, tol=1e-10)
     state = RMDSolver(surface, solid).solve_pressure(p_mean, tol=1e-8)
     assert reference.converged and state.converged
@@ -153,6 +154,7 @@ def check_against_polonsky_keer(n, solid):
     difference = np.linalg.norm(state.contact_pressure - reference.pressure) / np.linalg.norm(reference.pressure)
     assert difference < 1e-3
     assert np.max(np.abs(state.separation - reference.gap)) < 1e-3 * surface.rms_height()
+    return state
 
 
 def test_hard_wall_matches_polonsky_keer():
@@ -161,6 +163,15 @@ def test_hard_wall_matches_polonsky_keer():
 
 def test_hard_wall_matches_polonsky_keer_layered():
     check_against_polonsky_keer(64, coated_solid())
+
+
+def test_stiff_layer_on_soft_base_matches_polonsky_keer():
+    """A 20 um layer 20 times stiffer than its base, the cell 50 layer thicknesses wide, 9 % contact:
+    the Rayleigh quotients underestimate the spectral bound here, and without the stall restart
+    (bem.solver.STALL_STEPS) the dynamics stayed chaotic for 2000 steps (area 0.163 against 0.091)."""
+    stiff_on_soft = LayeredSolid(layers=(Layer(40e6, 0.49, 20e-6),), base=HalfSpace(2e6, 0.49))
+    state = check_against_polonsky_keer(128, stiff_on_soft, load=1.0)
+    assert state.restarts >= 1
 
 
 @pytest.mark.slow
