@@ -148,6 +148,13 @@ start converges in 190.  A converging run halves its residual every few steps an
 STALL_MIN_STEPS = 40
 """Lower limit of the stall window (steps)."""
 
+STALL_RESIDUAL = 1e-2
+"""Stall restarts apply only while the best relative residual is above this: far from equilibrium
+a stall is the numerical instability above (residuals of 3-100 in the chaotic runs), whereas near
+one a slowly growing residual is the escape from a saddle of a non-convex problem (electroadhesion
+at 400 V: residual 2e-6 -> 5e-5 over 60 steps, then the contact set snaps and the residual falls),
+which a larger bound only slows (373 -> 663 steps there)."""
+
 STIFF_WALL_FACTOR = 3.0
 """A smooth law stiffer than this times the stiffest elastic mode is solved node by node."""
 
@@ -710,7 +717,8 @@ class RMDSolver:
                 alpha, beta = _heavy_ball(bound)
             if residual < STALL_PROGRESS * best_residual:
                 best_residual, best_step = residual, step
-            elif step - best_step > max(STALL_MIN_STEPS, STALL_STEPS * np.sqrt(bound / SPECTRUM_FLOOR)):
+            elif (best_residual > STALL_RESIDUAL
+                  and step - best_step > max(STALL_MIN_STEPS, STALL_STEPS * np.sqrt(bound / SPECTRUM_FLOOR))):
                 bound_floor = bound = 2.0 * bound  # unstable: restart from rest with a larger bound
                 alpha, beta = _heavy_ball(bound)
                 momentum.fill(0.0)

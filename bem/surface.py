@@ -155,6 +155,41 @@ class Surface:
         q2 = wavevector_magnitudes(self.shape, self.size) ** 2
         return float(np.sqrt(np.sum(half_spectrum_weights(self.shape) * q2 * np.abs(spectrum) ** 2)))
 
+    def resampled(self, n) -> "Surface":
+        """The same periodic surface, band-limited, on an ``n`` grid of the same cell (a grid-convergence tool).
+
+        The Fourier coefficients of the wavevectors that both grids carry are kept (scaled to the
+        new node count) and the others are zero: onto a coarser grid the modes above its
+        Nyquist wavevector are dropped, onto a finer one the trigonometric interpolant is sampled.
+        The Nyquist row and column of the coarser of the two grids (even node counts) are dropped
+        too, since their phase is ambiguous.  A surface whose spectrum ends below both Nyquist
+        wavevectors (e.g. ``random_surface`` of a spectrum with a cut-off ``q1 < pi/spacing``) is
+        therefore the same continuous surface on both grids, and the difference of two solves
+        is the discretisation error alone.
+
+        Parameters
+        ----------
+        n : int or (int, int)
+            Nodes per axis of the new grid (>= 2).
+
+        Returns
+        -------
+        Surface
+            Same ``size``; ``metadata`` extended by ``resampled_from`` (the original shape).
+        """
+        rows, columns = _as_grid_shape(n)
+        old_rows, old_columns = self.shape
+        kept_rows = (min(rows, old_rows) - 1) // 2  # highest |index| kept along axis 0
+        kept_columns = (min(columns, old_columns) - 1) // 2 + 1  # rfft columns 0 .. kept - 1
+        spectrum = fft.rfft2(self.heights, workers=-1)
+        target = np.zeros((rows, columns // 2 + 1), dtype=complex)
+        target[:kept_rows + 1, :kept_columns] = spectrum[:kept_rows + 1, :kept_columns]
+        if kept_rows:
+            target[rows - kept_rows:, :kept_columns] = spectrum[old_rows - kept_rows:, :kept_columns]
+        target *= rows * columns / (old_rows * old_columns)
+        heights = fft.irfft2(target, s=(rows, columns), workers=-1)
+        return Surface(heights, self.size, {**self.metadata, "resampled_from": list(self.shape)})
+
 
 def _psd_parameters(psd) -> dict:
     """Provenance of a spectrum object: its dataclass fields if it is one, else its repr."""

@@ -177,3 +177,46 @@ def test_stiff_layer_on_soft_base_matches_polonsky_keer():
 @pytest.mark.slow
 def test_hard_wall_matches_polonsky_keer_fine():
     check_against_polonsky_keer(256, HALF_SPACE)
+
+
+# --- grid convergence on one continuous surface -------------------------------------------------
+
+def test_grid_convergence_on_one_band_limited_surface():
+    """The same continuous surface (spectrum cut at 24 x 2 pi/L, below every grid's Nyquist) on 64,
+    128 and 256 nodes (``Surface.resampled``), about 2 % contact: the mean separation is converged
+    to 1e-4 from 128 nodes on (measured 6e-7), while the node-counted contact area falls with the
+    spacing at first order or faster (successive differences measured in the ratio 4.1)."""
+    cell = 1e-3
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / cell, q_cutoff=48 * np.pi / cell,
+                        q_min=2 * np.pi / cell, rms_slope=0.5)
+    finest = random_surface(psd, 256, cell, rng=5)
+    load = 0.01 * E_STAR * finest.rms_slope()
+    states = [RMDSolver(finest.resampled(n), HALF_SPACE).solve_pressure(load) for n in (64, 128, 256)]
+    assert all(state.converged for state in states)
+    separations = [state.mean_separation for state in states]
+    assert abs(separations[1] - separations[2]) < 1e-4 * separations[2]
+    areas = [state.area_fraction for state in states]
+    coarse_step, fine_step = areas[0] - areas[1], areas[1] - areas[2]
+    assert coarse_step > 0 and fine_step > 0
+    assert coarse_step / fine_step >= 2.0
+
+
+@pytest.mark.slow
+def test_grid_convergence_of_the_finger_contact():
+    """The quick-mode finger surface of Figs. S6-S11 (calibrated spectrum, q1 = 1e7/m below the
+    Nyquist wavevector of 512 nodes) at 512 and 1024 nodes, layered skin, 15.5 kPa: the mean
+    separation agrees to 1e-3 (measured 4e-5), so the realisation scatter (14 % between seeds) and
+    not the grid sets the uncertainty of the theory-BEM mean-separation ratio; the contact area
+    falls with refinement (measured 0.00226 -> 0.00212)."""
+    from compare.figures import densities
+    from persson import presets
+
+    spectrum = densities.bem_spectrum(1024)
+    finest = random_surface(spectrum, 1024, 2 * np.pi / spectrum.q_min, densities.SEED_BASE,
+                            sampling=densities.BEM_SAMPLING)
+    skin = presets.finger_skin()
+    states = [RMDSolver(finest.resampled(n), skin).solve_pressure(presets.NOMINAL_PRESSURE) for n in (512, 1024)]
+    assert all(state.converged for state in states)
+    coarse, fine = states
+    assert coarse.mean_separation == pytest.approx(fine.mean_separation, rel=1e-3)
+    assert coarse.area_fraction > fine.area_fraction

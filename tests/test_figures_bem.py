@@ -157,7 +157,9 @@ def test_conditional_separation_cdf_integrates_the_density():
 
 def test_agreement_table_is_complete_and_consistent(table):
     assert tuple(table.voltage_v) == presets.SI_VOLTAGES and set(table.electroadhesion_mode) == {"dc"}
-    assert not table.isna().any().any()
+    sem_columns = [column for column in table.columns if column.endswith("_sem")]
+    assert len(sem_columns) == 3 and not table.drop(columns=sem_columns).isna().any().any()
+    assert table[sem_columns].isna().all().all() == (table.realisations.iloc[0] == 1)  # tiny mode: one realisation
     for name, unit in (("area_fraction", ""), ("mean_separation", "_m"), ("effective_pressure", "_pa")):
         np.testing.assert_allclose(table[f"{name}_ratio"], table[f"{name}_bem{unit}"] / table[f"{name}_theory{unit}"],
                                    rtol=1e-12)
@@ -170,6 +172,21 @@ def test_agreement_table_is_complete_and_consistent(table):
     for column in ("rms_height_theory_m", "rms_height_bem_m", "rms_slope_theory", "rms_slope_bem"):
         assert table[column].nunique() == 1
     assert table.rms_slope_bem.iloc[0] == pytest.approx(table.rms_slope_theory.iloc[0], rel=0.05)
+
+
+def test_pooled_realisations_carry_the_standard_error_of_their_mean():
+    def run(area, separation, pressure):
+        return {"voltages": {0.0: {"area_fraction": area, "mean_separation_m": separation,
+                                   "mean_contact_pressure_pa": pressure, "mean_adhesive_stress_pa": 0.0,
+                                   "load_pa": pressure, "converged": True, "steps": 10, "points": 4,
+                                   "gaps": np.array([0.0, 1e-6])}}}
+    result = s11_bem_maps.pooled([run(0.1, 2e-6, 1e4), run(0.3, 4e-6, 1e4), run(0.2, 3e-6, 1e4)], 0.0)
+    # three values a, a +- d: standard deviation d, standard error d / sqrt(3)
+    assert result["area_fraction"] == pytest.approx(0.2)
+    assert result["area_fraction_sem"] == pytest.approx(0.1 / np.sqrt(3))
+    assert result["mean_separation_m_sem"] == pytest.approx(1e-6 / np.sqrt(3))
+    assert result["mean_contact_pressure_pa_sem"] == 0.0
+    assert np.isnan(s11_bem_maps.pooled([run(0.1, 2e-6, 1e4)], 0.0)["area_fraction_sem"])
 
 
 def test_electroadhesion_closes_the_gap_in_theory_and_bem(table):

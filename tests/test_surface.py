@@ -294,3 +294,47 @@ def test_half_spectrum_weights_satisfy_parseval(shape):
     spectrum = np.fft.rfft2(field)
     half_sum = np.sum(half_spectrum_weights(shape) * np.abs(spectrum) ** 2) / field.size
     assert half_sum == pytest.approx(np.sum(field**2), rel=1e-12)
+
+
+# --- band-limited resampling ------------------------------------------------------------------
+
+def oblique_wave(shape, size, k=(3, 2)):
+    """cos(q.x + 0.4) on a grid of ``shape`` nodes over ``size`` (m), ``k`` periods per axis."""
+    x = [np.arange(n) * length / n for n, length in zip(shape, size)]
+    xx, yy = np.meshgrid(*x, indexing="ij")
+    return np.cos(2 * np.pi * (k[0] * xx / size[0] + k[1] * yy / size[1]) + 0.4)
+
+
+@pytest.mark.parametrize("coarse, fine", [((16, 12), (48, 36)), ((15, 13), (32, 27))])
+def test_resampling_a_band_limited_surface_samples_its_interpolant(coarse, fine):
+    size = (2e-3, 1.5e-3)
+    surface = Surface(oblique_wave(coarse, size), size)
+    refined = surface.resampled(fine)
+    np.testing.assert_allclose(refined.heights, oblique_wave(fine, size), atol=1e-13)
+    back = refined.resampled(coarse)
+    np.testing.assert_allclose(back.heights, surface.heights, atol=1e-13)
+    assert back.size == surface.size and back.metadata["resampled_from"] == list(fine)
+
+
+def test_resampling_drops_the_modes_the_coarser_grid_cannot_carry():
+    size = (1e-3, 1e-3)
+    heights = oblique_wave((32, 32), size, k=(3, 2)) + 0.5 * oblique_wave((32, 32), size, k=(11, 0))
+    coarse = Surface(heights, size).resampled(16)  # Nyquist index 8: the k = 11 wave is dropped
+    np.testing.assert_allclose(coarse.heights, oblique_wave((16, 16), size, k=(3, 2)), atol=1e-13)
+
+
+def test_resampling_keeps_a_spectrum_below_both_nyquist_wavevectors():
+    cell = 1e-3
+    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / cell, q_cutoff=48 * np.pi / cell, q_min=2 * np.pi / cell,
+                        rms_slope=0.5)
+    fine = random_surface(psd, 256, cell, rng=5)
+    coarse = fine.resampled(128)
+    assert coarse.rms_height() == pytest.approx(fine.rms_height(), rel=1e-12)
+    assert coarse.rms_slope() == pytest.approx(fine.rms_slope(), rel=1e-12)
+    np.testing.assert_allclose(coarse.resampled(256).heights, fine.heights, atol=1e-12 * fine.rms_height())
+    assert coarse.metadata["seed"] == fine.metadata["seed"]
+
+
+def test_resampling_rejects_bad_grid():
+    with pytest.raises(ValueError, match="n must be"):
+        Surface(np.zeros((8, 8)), 1e-3).resampled(1)

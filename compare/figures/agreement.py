@@ -12,6 +12,9 @@ Columns of the table (one row per voltage), ratios are BEM / mean field:
 * ``voltage_v``, ``electroadhesion_mode`` ("dc");
 * ``area_fraction_theory``, ``area_fraction_bem``, ``area_fraction_ratio``: ``A/A0``;
 * ``mean_separation_theory_m``, ``mean_separation_bem_m``, ``mean_separation_ratio``: ``<u>``;
+* ``area_fraction_ratio_sem``, ``mean_separation_ratio_sem``, ``effective_pressure_ratio_sem``: the
+  standard error of each ratio from the scatter of the BEM realisations (the mean field is
+  deterministic); with the quick mode's two realisations about 10 % on the mean separation at 0 V;
 * ``effective_pressure_theory_pa``, ``effective_pressure_bem_pa``, ``effective_pressure_ratio``: the
   mean field's ``p_eff = p0 + <sigma_adh>``; for the BEM the mean contact pressure per nominal
   area, ``<sigma_c> = p0 + <sigma_adh>`` under load control;
@@ -57,6 +60,10 @@ QUANTITIES = (("area_fraction", "$A/A_0$", "o"), ("mean_separation", "$\\bar u$"
               ("effective_pressure", "$p_\\mathrm{eff}$", "^"))
 """The compared quantities: column stem, legend label, marker."""
 
+RATIO_AXIS = (0.25, 4.0)
+"""Range of the ratio axis; a ratio outside it (the 400 V mean separation, 0.15 um against the
+mean field's 0.2 nm) is drawn at the edge with its value written beside it."""
+
 PARAMETERS = {**s11_bem_maps.PARAMETERS, "voltages_v": VOLTAGES, "cdf_grid_points": CDF_GRID_POINTS}
 """Everything the table depends on (the cache key): the inputs of Fig. S11 and the voltages."""
 
@@ -70,7 +77,9 @@ CAPTION = (
     "h_rms = 1 um); BEM hard wall, load control, cell 100 um, quick mode "
     f"{s11_bem_maps.RESOLUTIONS['quick'].grid_nodes}^2 nodes and {s11_bem_maps.RESOLUTIONS['quick'].realisations} "
     f"realisations, full mode {s11_bem_maps.RESOLUTIONS['full'].grid_nodes}^2 and "
-    f"{s11_bem_maps.RESOLUTIONS['full'].realisations}. The table (agreement.csv / agreement.md) also gives the rms "
+    f"{s11_bem_maps.RESOLUTIONS['full'].realisations}. Error bars: standard error of the BEM mean over the "
+    "realisations, which differ in the phases of the spectrum (at 0 V the mean separation scatters by about 14 % "
+    "between realisations). The table (agreement.csv / agreement.md) also gives the rms "
     "height and slope of the spectrum and of the BEM surfaces: the lattice of one longest wavelength carries a larger "
     "rms height than the spectrum's integral, the rms slopes agree.")
 
@@ -139,14 +148,15 @@ def comparison_row(voltage: float, solution, bem: dict) -> dict:
     """One row of the table from the mean-field solution and the pooled BEM (``s11_bem_maps.pooled``)."""
     gaps = bem["gaps"][bem["gaps"] > 0]
     row = {"voltage_v": float(voltage), "electroadhesion_mode": s11_bem_maps.ELECTROADHESION_MODE}
-    pairs = {"area_fraction": (solution.area_fraction, bem["area_fraction"]),
-             "mean_separation": (solution.mean_separation, bem["mean_separation_m"]),
-             "effective_pressure": (solution.effective_pressure, bem["mean_contact_pressure_pa"])}
+    pairs = {"area_fraction": (solution.area_fraction, "area_fraction"),
+             "mean_separation": (solution.mean_separation, "mean_separation_m"),
+             "effective_pressure": (solution.effective_pressure, "mean_contact_pressure_pa")}
     units = {"area_fraction": "", "mean_separation": "_m", "effective_pressure": "_pa"}
-    for name, (theory, simulation) in pairs.items():
+    for name, (theory, key) in pairs.items():
         row[f"{name}_theory{units[name]}"] = float(theory)
-        row[f"{name}_bem{units[name]}"] = float(simulation)
-        row[f"{name}_ratio"] = float(simulation / theory)
+        row[f"{name}_bem{units[name]}"] = float(bem[key])
+        row[f"{name}_ratio"] = float(bem[key] / theory)
+        row[f"{name}_ratio_sem"] = float(bem[f"{key}_sem"] / theory)
     cdf = conditional_separation_cdf(solution.separation_distribution, gaps)
     row["separation_ks_distance"] = ks_distance(gaps, cdf)
     row["bem_free_nodes"] = int(gaps.size)
@@ -200,7 +210,7 @@ def write_table(table: pd.DataFrame, output_dir: Path) -> tuple[Path, Path]:
 # --- drawing -----------------------------------------------------------------------------------
 
 def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
-    """Write the table files; draw the ratios (log axis) and the KS distance against the voltage."""
+    """Write the table files; draw the ratios (log axis, :data:`RATIO_AXIS`) and the KS distance against the voltage."""
     table = data["table"]
     write_table(table, config.output_dir)
     fig = figure("double", aspect=0.36)
@@ -208,18 +218,28 @@ def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
     positions = np.arange(len(table))
     offsets = np.linspace(-0.15, 0.15, len(QUANTITIES))
     colours = [VOLTAGE_COLORS[v] for v in table.voltage_v]
+    low, high = RATIO_AXIS
     for (name, label, marker), offset in zip(QUANTITIES, offsets):
-        ratios.scatter(positions + offset, table[f"{name}_ratio"], marker=marker, s=22, facecolors="none",
-                       edgecolors=colours, linewidths=1.0)
+        for position, ratio, error, colour in zip(positions + offset, table[f"{name}_ratio"],
+                                                  table[f"{name}_ratio_sem"], colours):
+            shown = min(max(ratio, low), high)
+            if shown != ratio:  # off the axis: marker at the edge, the value written beside it
+                ratios.annotate(f"{ratio:.3g}", (position, shown), xytext=(4, -3 if ratio > high else 3),
+                                textcoords="offset points", fontsize="x-small", color=colour,
+                                va="top" if ratio > high else "bottom")
+            ratios.scatter(position, shown, marker=marker, s=22, facecolors="none", edgecolors=colour,
+                           linewidths=1.0, clip_on=False, zorder=3)
+            if shown == ratio and np.isfinite(error) and error > 0:  # one realisation (tiny mode): no bar
+                ratios.errorbar(position, ratio, yerr=error, fmt="none", ecolor=colour, elinewidth=0.8, capsize=1.5)
     legend = [Line2D([], [], linestyle="none", marker=marker, markersize=5, markerfacecolor="none", color="0.2",
                      label=label) for _, label, marker in QUANTITIES]
     ratios.axhline(1.0, **REFERENCE)
     ratios.set_yscale("log")
+    ratios.set_ylim(low, high)
+    ticks = low * 2.0 ** np.arange(int(round(np.log2(high / low))) + 1)
+    ratios.set_yticks(ticks, [f"{tick:g}" for tick in ticks])
     ratios.set_ylabel("BEM / mean field")
     ratios.legend(handles=legend, loc="upper left", ncols=len(QUANTITIES))
-    top = float(np.max(table[[f"{name}_ratio" for name, _, _ in QUANTITIES]].to_numpy()))
-    bottom = float(np.min(table[[f"{name}_ratio" for name, _, _ in QUANTITIES]].to_numpy()))
-    ratios.set_ylim(min(bottom, 1.0) / 2.0, max(top, 1.0) * 30.0)
     distance.bar(positions, table.separation_ks_distance, width=0.5,
                  color=[VOLTAGE_COLORS[v] for v in table.voltage_v])
     distance.set_ylim(0.0, 1.0)

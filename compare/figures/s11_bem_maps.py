@@ -283,12 +283,19 @@ def pooled(realisations: list[dict], voltage: float) -> dict:
 
     All realisations have the same number of nodes, so the pooled density is the mean density.
     Returns the keys of :class:`StateReduction` (``converged``: all; ``steps``: the
-    largest; ``points``: the total), without the patch.
+    largest; ``points``: the total), without the patch, and for the area fraction, the mean
+    separation and the mean contact pressure the standard error of their mean over the
+    realisations (``<key>_sem``, same unit; NaN for a single realisation).  The realisations share
+    the spectrum's amplitudes and differ in their phases; at 0 V on the 512^2 quick surfaces the
+    mean separation still scatters by 14 % (one standard deviation) between them, the area by 9 %.
     """
     runs = [r["voltages"][voltage] for r in realisations]
     result = {key: float(np.mean([run[key] for run in runs]))
               for key in ("area_fraction", "mean_separation_m", "mean_contact_pressure_pa",
                           "mean_adhesive_stress_pa", "load_pa")}
+    for key in ("area_fraction", "mean_separation_m", "mean_contact_pressure_pa"):
+        values = [run[key] for run in runs]
+        result[f"{key}_sem"] = float(np.std(values, ddof=1) / np.sqrt(len(values))) if len(values) > 1 else np.nan
     result.update(converged=all(run["converged"] for run in runs), steps=max(run["steps"] for run in runs),
                   points=sum(run["points"] for run in runs),
                   gaps=np.sort(np.concatenate([run["gaps"] for run in runs])))
