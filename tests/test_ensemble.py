@@ -40,6 +40,20 @@ def test_results_identical_for_serial_threads_and_processes():
     assert not np.array_equal(serial[0], serial[1])
 
 
+def test_results_identical_on_a_dask_cluster():
+    """A local Dask cluster's executor (``distributed.Client.get_executor()``) gives the serial numbers.
+
+    Dask is not a dependency: the test runs where ``distributed`` is installed and is skipped elsewhere.
+    """
+    distributed = pytest.importorskip("distributed")
+    serial = [hard_wall_task(seed) for seed in SEEDS]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        results = run_ensemble(hard_wall_task, SEEDS, executor=client.get_executor())
+    for expected, got in zip(serial, results):
+        np.testing.assert_array_equal(got, expected)
+
+
 def test_empty_and_generator_seeds():
     assert run_ensemble(hard_wall_task, []) == []
     with ThreadPoolExecutor(max_workers=1) as pool:
