@@ -59,8 +59,9 @@ decay by ``BOUND_DECAY`` per step towards ``BOUND_MARGIN`` times the largest rec
 Where the quotients underestimate ``L`` (a stiff layer on a soft base: the held patches pin the
 layer, and the top modes are clipped at the wall before they dominate the velocity) the dynamics
 turns chaotic without making progress; after ``STALL_STEPS * sqrt(L / mu)`` steps without
-halving its best residual the solver doubles ``L``, keeps it as a floor and restarts from rest
-(``ContactState.restarts`` counts these).
+halving its best residual, while that is above ``STALL_RESIDUAL`` (near equilibrium slow progress
+is the escape from a saddle, not an instability), the solver doubles ``L``, keeps it as a floor
+and restarts from rest (``ContactState.restarts`` counts these).
 
 Convergence: the rms over all nodes of the force imbalance (dynamic nodes: ``f``; held
 smooth-law nodes: ``sigma_c(u) - p``) divided by the pressure scale ``|p_ext| + <sigma_adh>``
@@ -76,9 +77,9 @@ in the mixed precision the momentum, the velocity and the masked force are float
 force computed in float64 first since its terms cancel to the residual; ``pi += alpha f`` and
 the displacement-control corrections are single BLAS ``axpy`` passes, and displacement control
 keeps the free mask as a float array for its dot products).  In
-``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-3.6
-double-precision pairs (256 to 4096 nodes per side; 2.5-3.0 at 1024 x 1024 over three runs, the pair
-time itself spreading by up to 50 % between runs).  Each remaining pass is memory-bound (about
+``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-4.0
+double-precision pairs (256 to 4096 nodes per side; 2.8-4.0 at 1024 x 1024, 27-38 ms per step, in
+runs where the fastest float64 pair itself took 7-14 ms).  Each remaining pass is memory-bound (about
 0.9 ms at 1024 x 1024 on the 2-core reference machine, against about 10 ms for a double pair),
 and the passes are what keeps a step above two pairs: numpy cannot fuse them.  Set
 ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use

@@ -118,16 +118,16 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool) -> dict:
     start = time.perf_counter()
     with profile:
         state = solver.solve_pressure(pressure, tol=TOLERANCE)
-    seconds = time.perf_counter() - start
+    profiled_seconds = time.perf_counter() - start
     repeats = SOLVE_REPEATS - 1 if n <= 1024 else 0  # best of a few, like the pair
-    seconds = min(seconds, best_seconds(lambda: solver.solve_pressure(pressure, tol=TOLERANCE), repeats))
+    seconds = min(profiled_seconds, best_seconds(lambda: solver.solve_pressure(pressure, tol=TOLERANCE), repeats))
     pair = min(pair_before, fft_pair_seconds(n))  # the unit, timed around the solves
     fft_seconds, fft_calls = fft_seconds_in(profile)
     steps = max(state.n_steps, 1)
     result = {
         "n": n, "steps": state.n_steps, "converged": state.converged, "seconds": seconds,
         "setup_seconds": setup, "fft_pair_seconds": pair, "step_cost_pairs": seconds / steps / pair,
-        "fft_calls": fft_calls, "fft_share": fft_seconds / seconds,
+        "fft_calls": fft_calls, "fft_share": fft_seconds / profiled_seconds,  # both from the profiled solve
         "area_fraction": state.area_fraction, "residual": state.residual,
     }
     if with_double:

@@ -420,3 +420,21 @@ def test_small_contact_under_load_control_converges_fast():
     controlled = RMDSolver(surface, skin).solve(state.mean_separation)
     assert controlled.mean_pressure == pytest.approx(persson.presets.NOMINAL_PRESSURE, rel=1e-6)
     assert np.array_equal(controlled.contact, state.contact)
+
+
+def test_strong_attraction_relaxes_without_stall_restarts():
+    """At 400 V (dc, h0 = 0.2 um) the interface is non-convex: near equilibrium the residual grows
+    for tens of steps while the dynamics leaves a saddle, then a patch snaps into contact.  That is
+    no numerical instability, and the stall restart (bem.solver.STALL_RESIDUAL) must stay off:
+    measured 289 steps without restarts, 687 with two when restarts may fire near equilibrium."""
+    calibrated = persson.presets.calibrated_psd()
+    cell = 2 * np.pi / calibrated.q_rolloff
+    psd = SelfAffinePSD(hurst=calibrated.hurst, q_rolloff=calibrated.q_rolloff, q_cutoff=128 * np.pi / cell,
+                        q_min=calibrated.q_min, C0=calibrated.C0)
+    surface = random_surface(psd, 128, cell, rng=4, sampling="cell")
+    electro = Electroadhesion(voltage=400.0, h0=persson.presets.SI_H0, mode="dc")
+    state = RMDSolver(surface, persson.presets.finger_skin(), electroadhesion=electro).solve_pressure(
+        persson.presets.NOMINAL_PRESSURE)
+    assert state.converged and state.area_fraction > 0.5
+    assert state.restarts == 0
+    assert state.n_steps < 500
