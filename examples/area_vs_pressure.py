@@ -1,4 +1,4 @@
-"""Example 1 of 6: Persson's contact area against the nominal pressure.
+"""Example 1 of 7: Persson's contact area against the nominal pressure.
 
 What it shows
 -------------

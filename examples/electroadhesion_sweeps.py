@@ -1,4 +1,4 @@
-"""Example 4 of 6: electroadhesion -- contact area against voltage and against drive frequency.
+"""Example 4 of 7: electroadhesion -- contact area against voltage and against drive frequency.
 
 What it shows
 -------------

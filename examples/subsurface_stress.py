@@ -1,4 +1,4 @@
-"""Example 6 of 6: the stress a mechanoreceptor feels below the rough contact.
+"""Example 6 of 7: the stress a mechanoreceptor feels below the rough contact.
 
 What it shows
 -------------

@@ -1,4 +1,4 @@
-"""Example 2 of 6: the power spectrum of a synthetic random surface against its input.
+"""Example 2 of 7: the power spectrum of a synthetic random surface against its input.
 
 What it shows
 -------------

@@ -1,4 +1,4 @@
-"""Example 5 of 6: Persson's mean-field theory against the boundary-element solver on one surface.
+"""Example 5 of 7: Persson's mean-field theory against the boundary-element solver on one surface.
 
 What it shows
 -------------

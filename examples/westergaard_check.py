@@ -1,4 +1,4 @@
-"""Example 3 of 6: the boundary-element solver against Westergaard's sinusoid (SI Fig. S3a).
+"""Example 3 of 7: the boundary-element solver against Westergaard's sinusoid (SI Fig. S3a).
 
 What it shows
 -------------

@@ -179,27 +179,7 @@ def test_hard_wall_matches_polonsky_keer_fine():
     check_against_polonsky_keer(256, HALF_SPACE)
 
 
-# --- grid convergence on one continuous surface -------------------------------------------------
-
-def test_grid_convergence_on_one_band_limited_surface():
-    """The same continuous surface (spectrum cut at 24 x 2 pi/L, below every grid's Nyquist) on 64,
-    128 and 256 nodes (``Surface.resampled``), about 2 % contact: the mean separation is converged
-    to 1e-4 from 128 nodes on (measured 6e-7), while the node-counted contact area falls with the
-    spacing at first order or faster (successive differences measured in the ratio 4.1)."""
-    cell = 1e-3
-    psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / cell, q_cutoff=48 * np.pi / cell,
-                        q_min=2 * np.pi / cell, rms_slope=0.5)
-    finest = random_surface(psd, 256, cell, rng=5)
-    load = 0.01 * E_STAR * finest.rms_slope()
-    states = [RMDSolver(finest.resampled(n), HALF_SPACE).solve_pressure(load) for n in (64, 128, 256)]
-    assert all(state.converged for state in states)
-    separations = [state.mean_separation for state in states]
-    assert abs(separations[1] - separations[2]) < 1e-4 * separations[2]
-    areas = [state.area_fraction for state in states]
-    coarse_step, fine_step = areas[0] - areas[1], areas[1] - areas[2]
-    assert coarse_step > 0 and fine_step > 0
-    assert coarse_step / fine_step >= 2.0
-
+# --- grid convergence on one continuous surface (a fast version: examples/grid_convergence.py) ---
 
 @pytest.mark.slow
 def test_grid_convergence_of_the_finger_contact():

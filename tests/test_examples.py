@@ -25,7 +25,7 @@ def load(name):
 
 
 EXAMPLE_NAMES = ("area_vs_pressure", "surface_spectrum", "westergaard_check", "electroadhesion_sweeps",
-                 "theory_vs_bem", "subsurface_stress")
+                 "theory_vs_bem", "subsurface_stress", "grid_convergence")
 
 
 def test_every_example_has_a_docstring_and_main():
@@ -237,3 +237,30 @@ def test_electroadhesion_adds_contact_but_not_load_at_depth():
     on = module.main(n=64, voltage=400.0, depths=(module.MERKEL_DEPTH,))
     assert on.state_layered.area_fraction > off.state_layered.area_fraction
     assert on.mean_layered[0] == pytest.approx(on.pressure, rel=1e-6)
+
+
+# --- 7: grid convergence on one continuous surface -------------------------------------------------
+
+@pytest.fixture(scope="module")
+def grid_result():
+    return load("grid_convergence").main(grids=(64, 128, 256))
+
+
+def test_mean_separation_converges_far_faster_than_the_area(grid_result):
+    """The same band-limited surface on three grids: u_bar settles (measured 6e-7 between 128 and
+    256 nodes) while the node-counted area still moves (4 %)."""
+    assert grid_result.converged.all()
+    separation_change = abs(np.diff(grid_result.mean_separation[-2:])[0]) / grid_result.mean_separation[-1]
+    area_change = abs(np.diff(grid_result.area_fraction[-2:])[0]) / grid_result.area_fraction[-1]
+    assert separation_change < 1e-4 < 1e-2 * area_change
+
+
+def test_area_converges_at_first_order_or_faster(grid_result):
+    assert np.all(np.diff(grid_result.area_fraction) < 0)  # boundary layers shrink with the spacing
+    assert grid_result.observed_order >= 1.0  # measured 2.05
+    assert 0 < grid_result.extrapolated_area < grid_result.area_fraction[-1]
+
+
+def test_grid_convergence_rejects_a_sequence_that_does_not_double():
+    with pytest.raises(ValueError, match="grids"):
+        load("grid_convergence").main(grids=(64, 100, 200))
