@@ -7,9 +7,13 @@ PNG and PDF.  An exception in one figure is recorded (status "failed", traceback
 other figures are still built.
 
 Parallelism: with ``config.jobs > 1`` and several figures, figures are built in a pool of
-``min(jobs, n_figures)`` spawned processes, each figure receiving ``jobs // n_workers`` (at
-least 1) for its own internal work, so the machine is not oversubscribed.  A single figure gets
-all ``jobs``.
+``min(jobs, n_figures)`` spawned processes, and each figure receives all ``jobs`` for its own
+internal work (BEM realisations, mean-field curves).  The machine is oversubscribed while several
+figures run (up to ``jobs**2`` busy processes, which time-share the cores at the same total
+throughput), but the long pole keeps the cores busy once the short figures have finished: in
+full mode on 2 cores Fig. S5's mean-field curves take about 1070 s on one core while all the other
+figures together take about 600 s, and with ``jobs // n_workers`` per figure the second core
+idled for the last 470 s.
 """
 from __future__ import annotations
 
@@ -18,7 +22,7 @@ import sys
 import time
 import traceback
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Iterator, Mapping, Sequence, TypeVar
 
@@ -186,11 +190,10 @@ def make_figures(ids: Sequence[str] | None = None, config: RunConfig | None = No
     objects = [i for i in wanted if not isinstance(mapping[i], str)]
     if objects:
         raise ValueError(f"registry entries for {objects} must be module paths when jobs > 1")
-    figure_config = replace(config, jobs=max(1, config.jobs // workers))
     by_id: dict[str, FigureOutcome] = {}
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = {pool.submit(build_figure, i, mapping[i], figure_config): i for i in wanted}
+        futures = {pool.submit(build_figure, i, mapping[i], config): i for i in wanted}
         for future in progress(as_completed(futures), total=len(futures), desc="figures"):
             figure_id = futures[future]
             try:
