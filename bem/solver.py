@@ -256,6 +256,48 @@ def _heavy_ball(bound: float) -> tuple[float, float]:
     return 4.0 / (root_high + root_low) ** 2, ((root_high - root_low) / (root_high + root_low)) ** 2
 
 
+class _SpectralBound:
+    """The upper spectral bound ``L`` of one solve: adapted to the Rayleigh quotients, doubled on a stall.
+
+    See the module docstring: raised by ``BOUND_MARGIN`` over a quotient that exceeds it, let
+    decay by ``BOUND_DECAY`` towards ``BOUND_MARGIN`` times the largest of the last
+    ``BOUND_WINDOW`` quotients, and never below a floor that each stall restart raises.
+    """
+
+    def __init__(self, bound: float):
+        self.bound = bound
+        self.restarts = 0
+        self._floor = SPECTRUM_FLOOR * BOUND_MARGIN
+        self._recent: list[float] = []
+        self._best_residual, self._best_step = np.inf, 0
+
+    def observe(self, quotient: float) -> None:
+        """Adapt ``L`` to the Rayleigh quotient ``<v, -delta f> / <v, pi>`` of the last move."""
+        self._recent = (self._recent + [quotient])[-BOUND_WINDOW:]
+        if quotient > self.bound:
+            self.bound = BOUND_MARGIN * quotient
+        elif quotient < self.bound / BOUND_MARGIN:
+            self.bound = max(self._floor, self.bound * BOUND_DECAY, BOUND_MARGIN * max(self._recent))
+
+    def stalled(self, residual: float, step: int) -> bool:
+        """Record the relative residual of ``step``; True when the run stalled far from equilibrium.
+
+        Then ``L`` has been doubled and kept as the floor, and the caller restarts from rest
+        (``STALL_STEPS``, ``STALL_RESIDUAL``).
+        """
+        if residual < STALL_PROGRESS * self._best_residual:
+            self._best_residual, self._best_step = residual, step
+            return False
+        window = max(STALL_MIN_STEPS, STALL_STEPS * np.sqrt(self.bound / SPECTRUM_FLOOR))
+        if self._best_residual <= STALL_RESIDUAL or step - self._best_step <= window:
+            return False
+        self._floor = self.bound = 2.0 * self.bound
+        self._best_residual, self._best_step = residual, step
+        self.restarts += 1
+        logger.debug("RMD step %d: no progress, restart with spectral bound %.3g", step, self.bound)
+        return True
+
+
 class _HardWallRule:
     """Exact non-penetration, optionally with a saturated pressure ``0 <= p <= hardness``.
 
@@ -690,10 +732,7 @@ class RMDSolver:
                 0.0 if evaluation.residual_sq == 0 else np.inf)
             return demand, evaluation, scale, residual
 
-        alpha, beta = _heavy_ball(bound)
-        bound_floor = SPECTRUM_FLOOR * BOUND_MARGIN  # raised by stall restarts
-        best_residual, best_step, restarts = np.inf, 0, 0
-        recent_quotients: list[float] = []
+        spectral_bound = _SpectralBound(bound)
         previous = None  # (<v, f_old>, <v, pi>) of the last move
         history = []
         external = 0.0 if mean_pressure is None else mean_pressure
@@ -709,22 +748,9 @@ class RMDSolver:
             residual_stress = np.sqrt(evaluation.residual_sq / nodes)
             history.append(residual)
             if previous is not None and previous[1] > 0:
-                quotient = (previous[0] - float(np.vdot(velocity, evaluation.force))) / previous[1]
-                recent_quotients = (recent_quotients + [quotient])[-BOUND_WINDOW:]
-                if quotient > bound:
-                    bound = BOUND_MARGIN * quotient
-                elif quotient < bound / BOUND_MARGIN:
-                    bound = max(bound_floor, bound * BOUND_DECAY, BOUND_MARGIN * max(recent_quotients))
-                alpha, beta = _heavy_ball(bound)
-            if residual < STALL_PROGRESS * best_residual:
-                best_residual, best_step = residual, step
-            elif (best_residual > STALL_RESIDUAL
-                  and step - best_step > max(STALL_MIN_STEPS, STALL_STEPS * np.sqrt(bound / SPECTRUM_FLOOR))):
-                bound_floor = bound = 2.0 * bound  # unstable: restart from rest with a larger bound
-                alpha, beta = _heavy_ball(bound)
-                momentum.fill(0.0)
-                best_residual, best_step, restarts = residual, step, restarts + 1
-                logger.debug("RMD step %d: no progress, restart with spectral bound %.3g", step, bound)
+                spectral_bound.observe((previous[0] - float(np.vdot(velocity, evaluation.force))) / previous[1])
+            if spectral_bound.stalled(residual, step):
+                momentum.fill(0.0)  # unstable: restart from rest with the doubled bound
             if residual < tol or step == max_steps:
                 balance = self._force_balance(gap, demand, external, scale)
                 converged = residual < tol and balance < tol
@@ -733,6 +759,7 @@ class RMDSolver:
             if mean_pressure is not None and step % MEAN_MODE_INTERVAL == 0:
                 weighting.set_mean_weight(self._mean_mode_compliance(~evaluation.dynamic, scale))
             force, dynamic = evaluation.force, evaluation.dynamic
+            alpha, beta = _heavy_ball(spectral_bound.bound)
             momentum *= beta
             _add_scaled(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop
             weighting.apply(momentum, dynamic, out=velocity)
@@ -748,7 +775,8 @@ class RMDSolver:
                 _add_scaled(gap, free_weights, deficit / free_count)
             rule.settle(gap, momentum, velocity, evaluation, demand)
             previous = (float(np.vdot(velocity, force)), float(np.vdot(velocity, momentum)))
-        return _Relaxed(gap, np.array(demand), external, history, converged, balance, bound, restarts)
+        return _Relaxed(gap, np.array(demand), external, history, converged, balance, spectral_bound.bound,
+                        spectral_bound.restarts)
 
     def _mean_mode_compliance(self, held: np.ndarray, pressure_scale: float) -> float:
         """Mass weight (m/Pa) of the mean mode under load control: the inverse contact stiffness.
