@@ -205,8 +205,13 @@ class _ContactState:
 
     def adhesive_stress(self, law) -> float:
         """``<sigma_adh> = A sigma(0) + int P_u^cont sigma(u) du`` in Pa (sheet 3.2)."""
+        return float(self.adhesive_stresses([law])[0])
+
+    def adhesive_stresses(self, laws) -> np.ndarray:
+        """:meth:`adhesive_stress` for each of ``laws`` (Pa), one quadrature of ``P_u`` for all."""
         nodes, weights = self.distribution.quadrature()
-        return float(self.distribution.delta_weight * law.stress(0.0) + weights @ law.stress(nodes))
+        delta = self.distribution.delta_weight
+        return np.array([delta * float(law.stress(0.0)) + weights @ law.stress(nodes) for law in laws])
 
 
 @dataclass(frozen=True, eq=False)
@@ -501,34 +506,51 @@ class MeanField:
                              elastic=np.asarray(areas.elastic), plastic=np.asarray(areas.plastic),
                              distribution=self._grid.distribution(area, pressure))
 
-    def _adhesive_stress(self, pressure: float, law) -> float:
-        return self._state(pressure).adhesive_stress(law)
+    def _adhesive_table(self, lower: float, laws, span: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """``<sigma_adh>(p)`` of each of ``laws`` on one scan of ``[lower, lower + span + max sup sigma]`` (Pa).
 
-    def _residual(self, pressure: float, nominal: float, law) -> float:
-        return nominal + self._adhesive_stress(pressure, law) - pressure
+        The mean-field state at a pressure (areas, ``P_u`` and its quadrature) does not depend on
+        the law, so one scan serves a whole sweep (pressures, voltages, frequencies and drive
+        phases): each scan point is solved once and every law is integrated against it.
+
+        Returns
+        -------
+        (pressures, stresses) : tuple of numpy.ndarray
+            Scan pressures in Pa (``log_scan`` with ``scan_step``) and ``stresses[i, j]``, the mean
+            adhesive stress of ``laws[i]`` at ``pressures[j]`` in Pa; both empty where no law
+            attracts.
+        """
+        top = max(float(np.max(law.stress(_STRESS_PROBE))) for law in laws)
+        if top == 0.0:  # no attraction: nothing to scan
+            return np.zeros(0), np.zeros((len(laws), 0))
+        scan = log_scan(lower, min(lower + span + top, self._ceiling()), self.scan_step)
+        return scan, np.column_stack([self._state(p).adhesive_stresses(laws) for p in scan])
 
     def _ceiling(self) -> float:
         return np.inf if self.hardness is None else self.hardness * (1.0 - 1e-9)
 
-    def _branches(self, nominal: float, law, table=None) -> list[Root]:
+    def _branches(self, nominal: float, law, table, state_at) -> list[Root]:
         """Every root (Pa) of ``p0 + <sigma_adh>(p) - p`` on ``[p0, p0 + sup sigma]``.
 
         ``table``: optional ``(pressures, <sigma_adh>)`` scanned once for a whole sweep (the
-        adhesive stress at a given pressure does not depend on ``p0``).
+        adhesive stress at a given pressure does not depend on ``p0``); ``state_at(p)``: the
+        mean-field state at ``p`` (Pa), memoised by the caller.
         """
+        def residual(pressure):
+            return nominal + state_at(pressure).adhesive_stress(law) - pressure
+
         upper = min(nominal + float(np.max(law.stress(_STRESS_PROBE))), self._ceiling())
         if table is None:
             points = log_scan(nominal, upper, self.scan_step)
-            values = [self._residual(p, nominal, law) for p in points]
+            values = [residual(p) for p in points]
         else:
             pressures, stresses = table
             inside = (pressures > nominal * (1 + 1e-12)) & (pressures < upper * (1 - 1e-12))
+            # a sweep's table starts at its lowest p0: no new state there
+            start = nominal + stresses[0] - nominal if pressures[0] == nominal else residual(nominal)
             points = np.concatenate(([nominal], pressures[inside], [upper]))
-            values = np.concatenate(([self._residual(nominal, nominal, law)],
-                                     nominal + stresses[inside] - pressures[inside],
-                                     [self._residual(upper, nominal, law)]))
-        return find_roots(self._residual, points, values, args=(nominal, law),
-                          max_iterations=self.max_iterations, ceiling=self._ceiling())
+            values = np.concatenate(([start], nominal + stresses[inside] - pressures[inside], [residual(upper)]))
+        return find_roots(residual, points, values, max_iterations=self.max_iterations, ceiling=self._ceiling())
 
     def solve(self, pressure: float, electroadhesion=None) -> MeanFieldSolution:
         """Contact area, separation, distributions and effective pressure at nominal ``pressure``.
@@ -562,13 +584,20 @@ class MeanField:
     def _solve(self, pressure, electroadhesion, table=None) -> MeanFieldSolution:
         require_positive("pressure", pressure, "Pa")
         pressure = float(pressure)
-        if electroadhesion is None or float(np.max(electroadhesion.stress(_STRESS_PROBE))) == 0.0:
-            roots = [Root(pressure, True)]
+        states_at = {}  # the last evaluation of a root refinement is usually the root itself
+
+        def state_at(p):
+            if p not in states_at:
+                states_at[p] = self._state(p)
+            return states_at[p]
+
+        if electroadhesion is None or pressure + float(np.max(electroadhesion.stress(_STRESS_PROBE))) == pressure:
+            roots = [Root(pressure, True)]  # no attraction, or one below the resolution of p0 (a drive phase at a zero)
         else:
-            roots = self._branches(pressure, electroadhesion, table)
+            roots = self._branches(pressure, electroadhesion, table, state_at)
         branches, states = [], []
         for root, stable in roots:
-            state = self._state(root)
+            state = state_at(root)
             adhesion = 0.0 if electroadhesion is None else state.adhesive_stress(electroadhesion)
             branches.append(Branch(effective_pressure=root, mean_adhesive_stress=adhesion,
                                    area_fraction=float(state.area[-1]),
@@ -603,10 +632,9 @@ class MeanField:
         table = None
         if electroadhesion is not None and float(np.max(electroadhesion.stress(_STRESS_PROBE))) > 0:
             # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
-            upper = min(float(np.max(pressures)) + float(np.max(electroadhesion.stress(_STRESS_PROBE))),
-                        self._ceiling())
-            scan = log_scan(float(np.min(pressures)), upper, self.scan_step)
-            table = (scan, np.array([self._adhesive_stress(p, electroadhesion) for p in scan]))
+            scan, stresses = self._adhesive_table(float(np.min(pressures)), [electroadhesion],
+                                                  span=float(np.ptp(pressures)))
+            table = (scan, stresses[0])
         return pd.DataFrame([_summary(self._solve(p, electroadhesion, table)) for p in pressures])
 
     def voltage_sweep(self, pressure: float, voltages: Sequence[float], electroadhesion,
@@ -665,9 +693,8 @@ class MeanField:
         half = electroadhesion.with_voltage(0.5 * top)
         if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
             return None
-        upper = min(pressure + float(np.max(law.stress(_STRESS_PROBE))), self._ceiling())
-        scan = log_scan(pressure, upper, self.scan_step)
-        return scan, np.array([self._adhesive_stress(p, law) for p in scan]), top
+        scan, stresses = self._adhesive_table(pressure, [law])
+        return scan, stresses[0], top
 
     def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
                         route: str = "stress-averaged", phases: int = 16) -> pd.DataFrame:
@@ -706,19 +733,22 @@ class MeanField:
         if route == "area-averaged" and electroadhesion.mode != "ac":
             raise ValueError("route='area-averaged' needs an electroadhesion with mode='ac' (a drive "
                              f"V0 cos(omega t)), got mode={electroadhesion.mode!r}")
+        frequencies = np.atleast_1d(np.asarray(frequencies, dtype=float))
+        if not np.all(frequencies >= 0):
+            raise ValueError(f"frequencies must be >= 0 Hz, got {frequencies[~(frequencies >= 0)][0]!r}")
         area_off = self.solve(pressure).area_fraction
         phase_values = np.pi * (np.arange(phases) + 0.5) / phases
+        drives = [electroadhesion.with_frequency(float(frequency)) for frequency in frequencies]
+        laws = [[law] if route == "stress-averaged" else [law.at_phase(phase) for phase in phase_values]
+                for law in drives]
+        scan, stresses = self._adhesive_table(pressure, [law for group in laws for law in group])
         rows = []
-        for frequency in np.atleast_1d(np.asarray(frequencies, dtype=float)):
-            if not frequency >= 0:
-                raise ValueError(f"frequencies must be >= 0 Hz, got {frequency!r}")
-            law = electroadhesion.with_frequency(float(frequency))
-            if route == "stress-averaged":
-                solutions = [self.solve(pressure, law)]
-            else:
-                solutions = [self.solve(pressure, law.at_phase(phase)) for phase in phase_values]
+        for index, (frequency, drive, group) in enumerate(zip(frequencies, drives, laws)):
+            first = index * len(group)  # one scan of <sigma_adh>(p) serves every frequency and phase
+            solutions = [self._solve(pressure, law, (scan, stresses[first + offset]) if scan.size else None)
+                         for offset, law in enumerate(group)]
             area_on = float(np.mean([s.area_fraction for s in solutions]))
-            h0 = complex(law.electrical_thickness)
+            h0 = complex(drive.electrical_thickness)
             rows.append({"frequency_hz": float(frequency), "area_ratio": area_on / area_off,
                          "area_fraction_on": area_on, "area_fraction_off": area_off,
                          "effective_pressure_pa": float(np.mean([s.effective_pressure for s in solutions])),

@@ -168,6 +168,22 @@ def test_area_averaged_route_is_phase_average_of_static_solves(mean_field):
     assert table["area_ratio"].iloc[0] != pytest.approx(stress_averaged, rel=1e-3)  # A(p) is nonlinear
 
 
+@pytest.mark.parametrize("route", ["stress-averaged", "area-averaged"])
+def test_frequency_sweep_equals_single_solves(mean_field, route):
+    """The sweep's one shared scan of <sigma_adh>(p) gives each law's own solve (law by law)."""
+    law = Electroadhesion(100.0, dielectric_layers=(INSULATOR, STRATUM_CORNEUM), mode="ac")
+    frequencies, phases = [0.0, 30.0, 300.0, 1e5], 3
+    table = mean_field.frequency_sweep(P0, frequencies, law, route=route, phases=phases)
+    angles = np.pi * (np.arange(phases) + 0.5) / phases
+    for row, frequency in zip(table.itertuples(), frequencies):
+        drive = law.with_frequency(frequency)
+        laws = [drive] if route == "stress-averaged" else [drive.at_phase(angle) for angle in angles]
+        singles = [mean_field.solve(P0, single) for single in laws]
+        assert row.area_fraction_on == pytest.approx(np.mean([s.area_fraction for s in singles]), rel=1e-10)
+        assert row.effective_pressure_pa == pytest.approx(np.mean([s.effective_pressure for s in singles]),
+                                                          rel=1e-10)
+
+
 def _scanned_roots(residual, lower, upper, step=0.05, **kwargs):
     points = log_scan(lower, upper, step)
     return find_roots(residual, points, [residual(p) for p in points], **kwargs)
