@@ -9,8 +9,10 @@ same process:
 * the wall time of one float64 rfft2 + irfft2 pair on the grid (the unit of "step cost"; the
   fastest of 20, before and after the solves);
 * the RMD hard-wall solve under load control (steps, seconds (fastest of 3 up to 1024 x 1024);
-  seconds per step in pairs; the share of the solve spent in the FFT kernels, both precisions,
-  from a cProfile of the first solve);
+  seconds per step in pairs ("step/pair", wall time); the transforms counted ("rfft2/step":
+  rfft2 calls of the profiled solve per step, both precisions: one per pair, plus the lone rfft2
+  of the mean-mode update every 8 steps); the share of the solve spent in the FFT kernels, both
+  precisions, from a cProfile of the first solve);
 * optionally the same solve with ``precision="double"`` (every transform in float64), as the time
   ratio double / mixed, and the difference of the two pressure fields;
 * optionally the Polonsky-Keer CG reference (iterations, seconds, and the differences of the
@@ -161,7 +163,7 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool) -> dict:
 
 
 def format_table(rows: list[dict]) -> str:
-    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'f64/mix':>7} "
+    header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'rfft2/step':>10} {'f64/mix':>7} "
               f"{'FFT %':>5} {'peak MiB':>9} "
               f"{'CG its':>6} {'CG s':>8} {'CG/RMD':>7} {'dA':>9} {'dp/p':>9} {'du/hrms':>9} "
               f"{'LJ steps':>8} {'LJ/HW':>6}")
@@ -174,7 +176,7 @@ def format_table(rows: list[dict]) -> str:
         lj = (f"{row['lj_steps']:>8d} {row['lj_seconds'] / row['seconds']:>6.2f}"
               if "lj_seconds" in row else f"{'-':>8} {'-':>6}")
         lines.append(f"{row['n']:>5d} {row['steps']:>5d} {row['seconds']:>8.2f} {row['fft_pair_seconds'] * 1e3:>8.2f} "
-                     f"{row['step_cost_pairs']:>9.2f} {double} "
+                     f"{row['step_cost_pairs']:>9.2f} {row['fft_calls'] / max(row['steps'], 1):>10.2f} {double} "
                      f"{100 * row['fft_share']:>5.0f} {row['peak_rss_mib']:>9.0f} {cg} {lj}")
     return "\n".join(lines)
 
