@@ -77,9 +77,10 @@ in the mixed precision the momentum, the velocity and the masked force are float
 force computed in float64 first since its terms cancel to the residual; ``pi += alpha f`` and
 the displacement-control corrections are single BLAS ``axpy`` passes, and displacement control
 keeps the free mask as a float array for its dot products).  In
-``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-4.0
-double-precision pairs (256 to 4096 nodes per side; 2.8-4.0 at 1024 x 1024, 27-38 ms per step, in
-runs where the fastest float64 pair itself took 7-14 ms).  Each remaining pass is memory-bound (about
+``benchmarks/bench_rmd.py`` the FFTs take about half of the solve time and a step costs 2.2-4.5
+double-precision pairs in wall time (256 to 4096 nodes per side; 2.7-4.0 at 1024 x 1024, 24-38 ms
+per step, in runs where the fastest float64 pair itself took 7-14 ms); counted, a solve makes 2.17-2.24
+rfft2 calls per step (the two pairs plus the per-solve and mean-mode transforms).  Each remaining pass is memory-bound (about
 0.9 ms at 1024 x 1024 on the 2-core reference machine, against about 10 ms for a double pair),
 and the passes are what keeps a step above two pairs: numpy cannot fuse them.  Set
 ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the FFT use
