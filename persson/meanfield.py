@@ -506,7 +506,7 @@ class MeanField:
                              elastic=np.asarray(areas.elastic), plastic=np.asarray(areas.plastic),
                              distribution=self._grid.distribution(area, pressure))
 
-    def _adhesive_table(self, lower: float, laws, span: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def _adhesive_table(self, lower: float, laws, span: float = 0.0) -> tuple[np.ndarray, np.ndarray] | None:
         """``<sigma_adh>(p)`` of each of ``laws`` on one scan of ``[lower, lower + span + max sup sigma]`` (Pa).
 
         The mean-field state at a pressure (areas, ``P_u`` and its quadrature) does not depend on
@@ -517,13 +517,13 @@ class MeanField:
         -------
         (pressures, stresses) : tuple of numpy.ndarray
             Scan pressures in Pa (``log_scan`` with ``scan_step``) and ``stresses[i, j]``, the mean
-            adhesive stress of ``laws[i]`` at ``pressures[j]`` in Pa; both empty where no law
-            attracts.
+            adhesive stress of ``laws[i]`` at ``pressures[j]`` in Pa; None where the range is empty
+            (no law attracts more than the float resolution of ``lower + span``).
         """
-        top = max(float(np.max(law.stress(_STRESS_PROBE))) for law in laws)
-        if top == 0.0:  # no attraction: nothing to scan
-            return np.zeros(0), np.zeros((len(laws), 0))
-        scan = log_scan(lower, min(lower + span + top, self._ceiling()), self.scan_step)
+        upper = min(lower + span + max(float(np.max(law.stress(_STRESS_PROBE))) for law in laws), self._ceiling())
+        if not upper > lower + span:
+            return None
+        scan = log_scan(lower, upper, self.scan_step)
         return scan, np.column_stack([self._state(p).adhesive_stresses(laws) for p in scan])
 
     def _ceiling(self) -> float:
@@ -546,7 +546,7 @@ class MeanField:
         else:
             pressures, stresses = table
             inside = (pressures > nominal * (1 + 1e-12)) & (pressures < upper * (1 - 1e-12))
-            # a sweep's table starts at its lowest p0: no new state there
+            # a sweep's table starts at its lowest p0: take the residual there from the table
             start = nominal + stresses[0] - nominal if pressures[0] == nominal else residual(nominal)
             points = np.concatenate(([nominal], pressures[inside], [upper]))
             values = np.concatenate(([start], nominal + stresses[inside] - pressures[inside], [residual(upper)]))
@@ -591,8 +591,9 @@ class MeanField:
                 states_at[p] = self._state(p)
             return states_at[p]
 
+        # no attraction, or one below the float resolution of p0 (a drive phase at a zero of the drive)
         if electroadhesion is None or pressure + float(np.max(electroadhesion.stress(_STRESS_PROBE))) == pressure:
-            roots = [Root(pressure, True)]  # no attraction, or one below the resolution of p0 (a drive phase at a zero)
+            roots = [Root(pressure, True)]
         else:
             roots = self._branches(pressure, electroadhesion, table, state_at)
         branches, states = [], []
@@ -630,11 +631,9 @@ class MeanField:
         pressures = np.atleast_1d(np.asarray(pressures, dtype=float))
         require_positive("pressures", pressures, "Pa")
         table = None
-        if electroadhesion is not None and float(np.max(electroadhesion.stress(_STRESS_PROBE))) > 0:
-            # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
-            scan, stresses = self._adhesive_table(float(np.min(pressures)), [electroadhesion],
-                                                  span=float(np.ptp(pressures)))
-            table = (scan, stresses[0])
+        if electroadhesion is not None:  # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
+            scanned = self._adhesive_table(float(np.min(pressures)), [electroadhesion], span=float(np.ptp(pressures)))
+            table = None if scanned is None else (scanned[0], scanned[1][0])
         return pd.DataFrame([_summary(self._solve(p, electroadhesion, table)) for p in pressures])
 
     def voltage_sweep(self, pressure: float, voltages: Sequence[float], electroadhesion,
@@ -693,8 +692,8 @@ class MeanField:
         half = electroadhesion.with_voltage(0.5 * top)
         if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
             return None
-        scan, stresses = self._adhesive_table(pressure, [law])
-        return scan, stresses[0], top
+        scanned = self._adhesive_table(pressure, [law])
+        return None if scanned is None else (scanned[0], scanned[1][0], top)
 
     def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
                         route: str = "stress-averaged", phases: int = 16) -> pd.DataFrame:
@@ -741,11 +740,11 @@ class MeanField:
         drives = [electroadhesion.with_frequency(float(frequency)) for frequency in frequencies]
         laws = [[law] if route == "stress-averaged" else [law.at_phase(phase) for phase in phase_values]
                 for law in drives]
-        scan, stresses = self._adhesive_table(pressure, [law for group in laws for law in group])
+        table = self._adhesive_table(pressure, [law for group in laws for law in group])  # for every law
         rows = []
         for index, (frequency, drive, group) in enumerate(zip(frequencies, drives, laws)):
-            first = index * len(group)  # one scan of <sigma_adh>(p) serves every frequency and phase
-            solutions = [self._solve(pressure, law, (scan, stresses[first + offset]) if scan.size else None)
+            first = index * len(group)
+            solutions = [self._solve(pressure, law, None if table is None else (table[0], table[1][first + offset]))
                          for offset, law in enumerate(group)]
             area_on = float(np.mean([s.area_fraction for s in solutions]))
             h0 = complex(drive.electrical_thickness)

@@ -184,6 +184,20 @@ def test_frequency_sweep_equals_single_solves(mean_field, route):
                                                           rel=1e-10)
 
 
+def test_attraction_below_the_resolution_of_p0_gives_the_adhesionless_state(mean_field):
+    """A law whose largest stress vanishes next to p0 in float arithmetic (1e-9 V: ~1e-16 Pa) has
+    nothing to scan; solve, sweep, voltage and frequency sweeps return the adhesionless answer."""
+    faint = Electroadhesion(1e-9, h0=H0)
+    off = mean_field.solve(P0)
+    assert mean_field.solve(P0, faint).effective_pressure == P0
+    assert mean_field.solve(P0, faint).area_fraction == off.area_fraction
+    assert mean_field.sweep([P0], faint)["effective_pressure_pa"].iloc[0] == P0
+    assert mean_field.voltage_sweep(P0, [1e-9], faint)["effective_pressure_pa"].iloc[0] == P0
+    drive = Electroadhesion(100.0, dielectric_layers=(INSULATOR, STRATUM_CORNEUM), mode="ac")
+    table = mean_field.frequency_sweep(P0, [1.0], drive, route="area-averaged", phases=3)  # phase pi/2: cos = 6e-17
+    assert table["area_ratio"].iloc[0] > 1
+
+
 def _scanned_roots(residual, lower, upper, step=0.05, **kwargs):
     points = log_scan(lower, upper, step)
     return find_roots(residual, points, [residual(p) for p in points], **kwargs)
