@@ -506,7 +506,7 @@ class MeanField:
                              elastic=np.asarray(areas.elastic), plastic=np.asarray(areas.plastic),
                              distribution=self._grid.distribution(area, pressure))
 
-    def _adhesive_table(self, lower: float, laws, span: float = 0.0) -> tuple[np.ndarray, np.ndarray] | None:
+    def _adhesive_tables(self, lower: float, laws, span: float = 0.0) -> list:
         """``<sigma_adh>(p)`` of each of ``laws`` on one scan of ``[lower, lower + span + max sup sigma]`` (Pa).
 
         The mean-field state at a pressure (areas, ``P_u`` and its quadrature) does not depend on
@@ -515,16 +515,18 @@ class MeanField:
 
         Returns
         -------
-        (pressures, stresses) : tuple of numpy.ndarray
-            Scan pressures in Pa (``log_scan`` with ``scan_step``) and ``stresses[i, j]``, the mean
-            adhesive stress of ``laws[i]`` at ``pressures[j]`` in Pa; None where the range is empty
-            (no law attracts more than the float resolution of ``lower + span``).
+        list
+            One table per law, ``(pressures, stresses)``: the scan pressures in Pa (``log_scan``
+            with ``scan_step``, shared) and that law's mean adhesive stress at each in Pa; every
+            entry None where the range is empty (no law attracts more than the float resolution of
+            ``lower + span``).
         """
         upper = min(lower + span + max(float(np.max(law.stress(_STRESS_PROBE))) for law in laws), self._ceiling())
         if not upper > lower + span:
-            return None
+            return [None] * len(laws)
         scan = log_scan(lower, upper, self.scan_step)
-        return scan, np.column_stack([self._state(p).adhesive_stresses(laws) for p in scan])
+        stresses = np.column_stack([self._state(p).adhesive_stresses(laws) for p in scan])
+        return [(scan, row) for row in stresses]
 
     def _ceiling(self) -> float:
         return np.inf if self.hardness is None else self.hardness * (1.0 - 1e-9)
@@ -632,8 +634,7 @@ class MeanField:
         require_positive("pressures", pressures, "Pa")
         table = None
         if electroadhesion is not None:  # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
-            scanned = self._adhesive_table(float(np.min(pressures)), [electroadhesion], span=float(np.ptp(pressures)))
-            table = None if scanned is None else (scanned[0], scanned[1][0])
+            table = self._adhesive_tables(float(np.min(pressures)), [electroadhesion], span=float(np.ptp(pressures)))[0]
         return pd.DataFrame([_summary(self._solve(p, electroadhesion, table)) for p in pressures])
 
     def voltage_sweep(self, pressure: float, voltages: Sequence[float], electroadhesion,
@@ -692,8 +693,8 @@ class MeanField:
         half = electroadhesion.with_voltage(0.5 * top)
         if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
             return None
-        scanned = self._adhesive_table(pressure, [law])
-        return None if scanned is None else (scanned[0], scanned[1][0], top)
+        table = self._adhesive_tables(pressure, [law])[0]
+        return None if table is None else (*table, top)
 
     def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
                         route: str = "stress-averaged", phases: int = 16) -> pd.DataFrame:
@@ -740,12 +741,10 @@ class MeanField:
         drives = [electroadhesion.with_frequency(float(frequency)) for frequency in frequencies]
         laws = [[law] if route == "stress-averaged" else [law.at_phase(phase) for phase in phase_values]
                 for law in drives]
-        table = self._adhesive_table(pressure, [law for group in laws for law in group])  # for every law
+        tables = iter(self._adhesive_tables(pressure, [law for group in laws for law in group]))  # one scan for all
         rows = []
-        for index, (frequency, drive, group) in enumerate(zip(frequencies, drives, laws)):
-            first = index * len(group)
-            solutions = [self._solve(pressure, law, None if table is None else (table[0], table[1][first + offset]))
-                         for offset, law in enumerate(group)]
+        for frequency, drive, group in zip(frequencies, drives, laws):
+            solutions = [self._solve(pressure, law, next(tables)) for law in group]
             area_on = float(np.mean([s.area_fraction for s in solutions]))
             h0 = complex(drive.electrical_thickness)
             rows.append({"frequency_hz": float(frequency), "area_ratio": area_on / area_off,
