@@ -191,6 +191,22 @@ def test_schematic_shows_the_required_labels(built, figure_id, required):
         assert item in texts, item
 
 
+def test_layered_schematic_numbers_the_layers_as_si_eqs_a12_a14(built):
+    # SI A12-A14: [M]^(1) is the innermost layer (on the base), N the surface layer; the API lists
+    # LayeredSolid.layers from the surface down, and the caption says how the two orders map
+    _, config = built
+    elements = _cached_data("S2", config)["elements"]
+    layers = elements[(elements.panel == "A") & elements.text.str.startswith("layer ")]
+    top_down = [text.split("$")[1] for text in layers.sort_values("y0", ascending=False).text]
+    assert top_down[0] == "N" and top_down[-1] == "1"
+    base = elements[(elements.panel == "A") & (elements.kind == "rect")].sort_values("y0").iloc[0]
+    innermost = layers.sort_values("y0").iloc[0]
+    assert base.y0 < innermost.y0 and "layer $1$" in innermost.text  # layer 1 sits on the base
+    caption = load_figure("S2").CAPTION
+    assert "j = 1 is the innermost layer" in caption and "j = N the surface layer" in caption
+    assert "layers[0] is the SI's layer N" in caption and "j = 1 touches" not in caption
+
+
 def test_charge_schematic_moves_the_skin_charges_outward_as_frequency_drops(built):
     _, config = built
     elements = _cached_data("S4", config)["elements"]
