@@ -18,7 +18,7 @@ from compare.figures.densities.theory import mean_field_solutions
 from compare.finger_setup import FINGER, SEPARATION_RANGE_IN_HRMS
 from persson import presets
 from persson.contact import DEFAULT_GAMMA
-from persson.electro import VACUUM_PERMITTIVITY
+from persson.electro import VACUUM_PERMITTIVITY, crossover_frequency, electrical_thickness
 from persson.meanfield import MeanField
 
 
@@ -65,6 +65,60 @@ def test_s5_crossover_is_the_dielectric_relaxation_frequency_of_the_sc(frequency
     expected = layer.conductivity / (2.0 * np.pi * VACUUM_PERMITTIVITY * layer.permittivity)
     assert frequency["crossover"].crossover_frequency_hz.iloc[0] == pytest.approx(expected, rel=1e-12)
     assert 100.0 < expected < 300.0  # sigma/(2 pi eps0 eps) with the stratum corneum of docs/theory.md §3.4
+
+
+def test_s5_frequencies_include_points_close_to_every_relaxation_frequency(frequency):
+    table = frequency["frequency"]
+    f_c = float(frequency["crossover"].crossover_frequency_hz.iloc[0])
+    centres = s5_frequency.relaxation_frequencies()
+    assert f_c in centres and len(centres) == 1 + len(s5_frequency.PERMITTIVITIES)
+    for _, rows in table.groupby(["insulator_permittivity", "route"]):
+        log_f = np.log10(rows.frequency_hz.to_numpy())
+        for centre in centres:
+            assert np.min(np.abs(log_f - np.log10(centre))) <= 0.1  # within a tenth of a decade
+
+
+def test_s5_relaxation_frequencies_are_the_pole_and_zeros_of_h0():
+    # h0(f) = h0(inf) (1 - i f_z/f)/(1 - i f_c/f): |h0| at f_z and f_c against the stack's own h0(f)
+    f_c = crossover_frequency(presets.stratum_corneum_dielectric())
+    zeros = [f for f in s5_frequency.relaxation_frequencies() if f != f_c]
+    for permittivity, f_z in zip(s5_frequency.PERMITTIVITIES, sorted(zeros, reverse=True)):
+        a = presets.INSULATOR_THICKNESS / permittivity  # h0(0): the insulator alone
+        layer = presets.stratum_corneum_dielectric()
+        b = layer.thickness / layer.permittivity  # what the SC adds at high frequency
+        assert f_z == pytest.approx(f_c * a / (a + b), rel=1e-12)
+        layers = presets.frequency_electroadhesion(100.0, permittivity).dielectric_layers
+        for f in (0.3 * f_z, f_z, 3.0 * f_c):
+            expected = (a + b) * (1 - 1j * f_z / f) / (1 - 1j * f_c / f)
+            assert electrical_thickness(layers, f) == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("mode", ["tiny", "quick", "full"])
+def test_s5_grid_is_dense_over_the_relaxation_band_and_keeps_the_range_ends(mode):
+    per_decade = s5_frequency.REFINEMENT_PER_DECADE[mode]
+    frequencies = s5_frequency.drive_frequencies(s5_frequency.FREQUENCY_POINTS[mode], per_decade)
+    assert frequencies[0] == pytest.approx(s5_frequency.FREQUENCY_RANGE[0], rel=1e-12)
+    assert frequencies[-1] == pytest.approx(s5_frequency.FREQUENCY_RANGE[1], rel=1e-12)
+    log_f = np.log10(frequencies)
+    assert np.all(np.diff(log_f) > 0)
+    centres = np.log10(s5_frequency.relaxation_frequencies())
+    start = centres.min() - s5_frequency.REFINEMENT_DECADES
+    end = centres.max() + s5_frequency.REFINEMENT_DECADES
+    band = log_f[(log_f >= start - 1e-9) & (log_f <= end + 1e-9)]
+    assert np.allclose(np.diff(band), 1.0 / per_decade, rtol=1e-9)  # evenly dense inside the band
+    assert band[0] - start < 1.0 / per_decade and end - band[-1] < 1.0 / per_decade  # it fills the band
+    f_c = np.log10(crossover_frequency(presets.stratum_corneum_dielectric()))
+    assert np.min(np.abs(log_f - f_c)) < 1e-9  # the dotted line's f_c is sampled
+    base = np.linspace(*np.log10(s5_frequency.FREQUENCY_RANGE), s5_frequency.FREQUENCY_POINTS[mode])
+    outside = base[(base < start) | (base > end)]
+    assert np.all(np.min(np.abs(log_f[None, :] - outside[:, None]), axis=1) < 1e-12)  # base kept outside
+
+
+def test_s5_frequency_grid_rejects_bad_point_counts():
+    with pytest.raises(ValueError, match="base_points must be an integer >= 2, got 1"):
+        s5_frequency.drive_frequencies(1, 5)
+    with pytest.raises(TypeError, match="per_decade must be an integer >= 1, got 2.5"):
+        s5_frequency.drive_frequencies(4, 2.5)
 
 
 # --- slope -------------------------------------------------------------------------------------

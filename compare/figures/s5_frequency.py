@@ -34,8 +34,9 @@ from compare.config import RunConfig, open_executor
 from compare.style import REFERENCE, THEORY, figure
 from persson import presets
 from persson.contact import DEFAULT_CORRECTION, DEFAULT_GAMMA
-from persson.electro import crossover_frequency
+from persson.electro import crossover_frequency, electrical_thickness
 from persson.meanfield import ROUTES, MeanField
+from persson.validation import require_integer
 
 FIGURE_ID = "S5"
 TITLE = "A_on/A_off against the drive frequency (SI Fig. S5)"
@@ -50,6 +51,17 @@ FREQUENCY_RANGE = (1e-1, 1e6)
 """Drive frequencies in Hz: from well below to well above f_c (about 180 Hz), so that both static
 limits are reached."""
 
+FREQUENCY_POINTS = {"tiny": 4, "quick": 22, "full": 57}
+"""Per mode: points of the base grid, geometric over :data:`FREQUENCY_RANGE`."""
+
+REFINEMENT_DECADES = 1.0
+"""Decades below the lowest and above the highest of :func:`relaxation_frequencies` that are sampled
+densely: the area ratio changes fastest there."""
+
+REFINEMENT_PER_DECADE = {"tiny": 5, "quick": 10, "full": 20}
+"""Per mode: points per decade of the dense band (at least 5, so that every relaxation frequency
+lies within a tenth of a decade of a sampled one)."""
+
 _COLORS = dict(zip(PERMITTIVITIES, ("tab:blue", "tab:green")))
 _STYLES = dict(zip(ROUTES, ("-", "--")))
 _SC = presets.stratum_corneum_dielectric()
@@ -61,7 +73,9 @@ CAPTION = (f"Ratio A_on/A_off of the relative contact areas with and without ele
            f"eps1 = {PERMITTIVITIES[0]:g} and {PERMITTIVITIES[1]:g} (insulator thickness "
            f"{presets.INSULATOR_THICKNESS * 1e6:g} um) in series with a conducting stratum corneum "
            f"({_SC.thickness * 1e6:g} um, eps = {_SC.permittivity:g}, sigma = {_SC.conductivity:g} S/m); "
-           "the dotted line marks its relaxation frequency f_c = sigma/(2 pi eps0 eps). Persson mean field "
+           "the dotted line marks its relaxation frequency f_c = sigma/(2 pi eps0 eps). The frequencies are "
+           f"sampled densely from {REFINEMENT_DECADES:g} decade below each curve's zero f_z = f_c h0(0)/h0(inf) of "
+           f"h0(f) to {REFINEMENT_DECADES:g} decade above f_c, where the ratio changes fastest. Persson mean field "
            f"(small-contact correction {DEFAULT_CORRECTION}, gamma = {DEFAULT_GAMMA:g}) at "
            f"p0 = {presets.NOMINAL_PRESSURE / 1e3:g} kPa, layered finger skin (E_SC = "
            f"{presets.STRATUM_CORNEUM_MODULUS / 1e6:g} MPa), calibrated spectrum ({_SPECTRUM['H']}, {_SPECTRUM['q0']}, "
@@ -72,9 +86,65 @@ CAPTION = (f"Ratio A_on/A_off of the relative contact areas with and without ele
            "SC data are reconstructions (docs/theory.md §3.4); the numbers are not the paper's.")
 
 PARAMETERS = {"voltage_v": VOLTAGE, "permittivities": PERMITTIVITIES, "frequency_range_hz": FREQUENCY_RANGE,
+              "frequency_points": FREQUENCY_POINTS, "refinement_decades": REFINEMENT_DECADES,
+              "refinement_per_decade": REFINEMENT_PER_DECADE,
               "pressure_pa": presets.NOMINAL_PRESSURE, "psd": presets.calibrated_psd(),
               "solid": presets.finger_skin(), "insulator_thickness_m": presets.INSULATOR_THICKNESS,
               "stratum_corneum": _SC, "correction": DEFAULT_CORRECTION, "gamma": DEFAULT_GAMMA}
+
+
+def relaxation_frequencies() -> tuple[float, ...]:
+    """The frequencies in Hz around which the curves' electrical thickness h0(f) relaxes, sorted.
+
+    Each curve's stack is the insulator in series with one conducting layer (the stratum corneum),
+    for which the h0(f) of docs/theory.md §3.4, over a common denominator, reads
+    ``h0(f) = h0(inf) (1 - i f_z/f) / (1 - i f_c/f)``: a pole at the layer's relaxation frequency
+    ``f_c = sigma/(2 pi eps0 eps)`` (the dotted line) and a zero at ``f_z = f_c h0(0)/h0(inf)``,
+    below it and different for each insulator permittivity.  Returns ``f_c`` and every curve's ``f_z``.
+    """
+    frequencies = set()
+    for permittivity in PERMITTIVITIES:
+        layers = presets.frequency_electroadhesion(VOLTAGE, permittivity).dielectric_layers
+        (conducting,) = [layer for layer in layers if layer.conductivity > 0]
+        f_c = crossover_frequency(conducting)
+        static, optical = electrical_thickness(layers, 0.0), electrical_thickness(layers, np.inf)
+        frequencies |= {f_c, f_c * float(np.real(static) / np.real(optical))}
+    return tuple(sorted(frequencies))
+
+
+def drive_frequencies(base_points: int, per_decade: int) -> np.ndarray:
+    """The drive frequencies in Hz: a geometric base grid, sampled densely around the relaxation.
+
+    The dense band runs from :data:`REFINEMENT_DECADES` below the lowest to as far above the highest
+    of :func:`relaxation_frequencies`; its points are ``f_c 10**(k / per_decade)`` for integer ``k``
+    (``f_c`` of the stratum corneum, the dotted line, is one of them).  Inside the band the coarser
+    base grid is dropped (it would only add near-duplicates); the ends of :data:`FREQUENCY_RANGE`,
+    where the ratio reaches its static limits, are always kept.
+
+    Parameters
+    ----------
+    base_points : int
+        Points of the geometric grid over :data:`FREQUENCY_RANGE` (>= 2).
+    per_decade : int
+        Points per decade of the dense band (>= 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        Increasing frequencies in Hz, within :data:`FREQUENCY_RANGE`.
+    """
+    base_points = require_integer("base_points", base_points, 2)
+    per_decade = require_integer("per_decade", per_decade, 1)
+    low, high = np.log10(FREQUENCY_RANGE)
+    centres = np.log10(relaxation_frequencies())
+    start, end = max(centres.min() - REFINEMENT_DECADES, low), min(centres.max() + REFINEMENT_DECADES, high)
+    anchor = np.log10(crossover_frequency(_SC))
+    steps = np.arange(np.ceil((start - anchor) * per_decade - 1e-9), np.floor((end - anchor) * per_decade + 1e-9) + 1)
+    band = anchor + steps / per_decade
+    base = np.linspace(low, high, base_points)
+    kept = (base < start) | (base > end)
+    kept[[0, -1]] = True
+    return 10.0 ** np.unique(np.concatenate([base[kept], band]))
 
 
 def frequency_curve(permittivity: float, route: str, frequencies: np.ndarray, phases: int,
@@ -103,13 +173,13 @@ def frequency_curve(permittivity: float, route: str, frequencies: np.ndarray, ph
 
 
 def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
-    """The four curves (4 / 22 / 57 frequencies; 4 / 8 / 32 phases; 100 / 200 / 400 q nodes).
+    """The four curves (:func:`drive_frequencies` per mode; 4 / 8 / 32 phases; 100 / 200 / 400 q nodes).
 
     The phase count of the area-averaged route (a midpoint rule over the drive phase) and the q
     nodes grow with the mode; the hardest case is eps1 = 8, where the instantaneous stress jumps to
     a higher branch near its peak and the phase average converges most slowly.
     """
-    frequencies = np.geomspace(*FREQUENCY_RANGE, config.select(tiny=4, quick=22, full=57))
+    frequencies = drive_frequencies(config.select(**FREQUENCY_POINTS), config.select(**REFINEMENT_PER_DECADE))
     phases = config.select(tiny=4, quick=8, full=32)
     q_points = config.select(tiny=100, quick=200, full=400)
     with open_executor(config) as executor:
