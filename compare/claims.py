@@ -141,26 +141,54 @@ def _s8_stress_of_order_modulus(data_dir: Path) -> Verdict:
                           "surfaces, which is not of order unity.")
 
 
+def _stress_share(curve: pd.DataFrame, weights: pd.Series, low: float, high: float) -> tuple[float, bool, float]:
+    """Weight of the nominal area with stresses in [low, high] Pa from a mean-field P_sigma curve.
+
+    The density is integrated by the trapezoid rule on the curve's points, cut at ``low`` and ``high``
+    (values there interpolated in log sigma).  Gaps beyond the curve's separation range (weight
+    ``above_range_weight``) have a stress below the curve's lowest one: when that lowest stress is
+    above ``low`` they may lie inside the window, and their weight is added as an upper bound.
+    Returns ``(share, is_upper_bound, lowest stress on the curve in Pa)``.
+    """
+    curve = curve.sort_values("adhesive_stress_pa")
+    stress, density = curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy()
+    inside = (stress > low) & (stress < high)
+    edges = np.clip([low, high], stress[0], stress[-1])
+    points = np.concatenate(([edges[0]], stress[inside], [edges[1]]))
+    values = np.interp(np.log(points), np.log(stress), density)
+    share = float(np.trapezoid(values, points)) if edges[1] > edges[0] else 0.0
+    lowest = float(stress[0])
+    bound = lowest > low
+    return share + (float(weights.above_range_weight) if bound else 0.0), bound, lowest
+
+
 def _s9_most_area_low_stress(data_dir: Path) -> Verdict:
+    from compare.figures.s9_stress import SI_STRESS_RANGE
+    low, high = SI_STRESS_RANGE
     theory = read_table(data_dir, "S9_theory")
     weights = _weights(data_dir, "S9").loc[("mean field", 100.0)]
     curve = theory[theory.voltage_v == 100.0]
+    share, bound, lowest = _stress_share(curve, weights, low, high)
     stress, density = curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy()
-    inside = (stress >= 1.0) & (stress <= 100.0)
-    share = float(np.trapezoid(density[inside], stress[inside])) if inside.sum() > 1 else 0.0
-    # everything beyond the plotted separations has a stress below the lowest plotted one
-    lowest = float(stress.min())
-    share_bound = share + (float(weights.above_range_weight) if lowest > 1.0 else 0.0)
     cumulative = np.concatenate(([0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(stress))))
     median = float(np.interp(0.5 * cumulative[-1], cumulative, stress))
-    holds = share_bound > MOST
+    holds = share > MOST
     h_rms = float(read_table(data_dir, "S9_weights").set_index("source").loc["BEM"].rms_height_m.max())
     h0 = 100.0 / float(weights.max_field_v_per_m)  # E_max = V0/h0
-    gap = h0 * (np.sqrt(float(weights.max_stress_pa) / 100.0) - 1.0)  # sigma = sigma_max h0^2/(u + h0)^2
-    return Verdict(holds, f"in the mean field at 100 V at most {share_bound:.2g} of the nominal area has 1-100 Pa "
-                          f"(the smallest stress on the free surface is about {lowest:.3g} Pa, the median "
-                          f"{median:.3g} Pa); 100 Pa needs gaps of {gap * 1e6:.3g} um, {gap / h_rms:.3g} times the "
-                          "rms height of these surfaces.")
+    gap = h0 * (np.sqrt(float(weights.max_stress_pa) / high) - 1.0)  # sigma = sigma_max h0^2/(u + h0)^2
+    fingerprint = read_table(data_dir, "S9_fingerprint")
+    fingerprint_weights = read_table(data_dir, "S9_fingerprint_weights").set_index("voltage_v").loc[100.0]
+    other, other_bound, other_lowest = _stress_share(fingerprint[fingerprint.voltage_v == 100.0],
+                                                     fingerprint_weights, low, high)
+    window = f"{low:g}-{high:g} Pa"
+    return Verdict(holds, f"in the mean field at 100 V {'at most ' if bound else ''}{share:.2g} of the nominal area "
+                          f"has {window} with the calibrated spectrum (the smallest stress on the free surface is "
+                          f"about {lowest:.3g} Pa, the median {median:.3g} Pa); {high:g} Pa needs gaps of "
+                          f"{gap * 1e6:.3g} um, {gap / h_rms:.3g} times the rms height of these surfaces. With the "
+                          f"fingerprint spectrum of the overlay (h_rms {fingerprint_weights.rms_height_m * 1e6:.3g} um, "
+                          f"same skin, pressure and law) {'at most ' if other_bound else ''}{other:.2g} of the nominal "
+                          f"area has {window} (smallest stress {other_lowest:.3g} Pa): the claim "
+                          f"{'holds' if other > MOST else 'does not hold'} there (most: above {MOST:.0%}).")
 
 
 def _s10_near_max(data_dir: Path) -> Verdict:
@@ -219,7 +247,7 @@ CLAIMS = (
           _s8_stress_of_order_modulus, ("S8_weights",)),
     Claim("S9", "In most of the skin area the adhesive stress is very small, of order 1 – 100 Pa, but this surface "
                 "area gives a negligible contribution to the total attractive electrostatic force.",
-          _s9_most_area_low_stress, ("S9_theory", "S9_weights")),
+          _s9_most_area_low_stress, ("S9_theory", "S9_weights", "S9_fingerprint", "S9_fingerprint_weights")),
     Claim("S10", "Clearly the most important contribution to the adhesive normal load comes from the region where "
                  "the stress is close to the maximum stress", _s10_near_max, ("S10_theory", "S10_bem", "S10_weights")),
     Claim("S11", "We observe that the interface separation (electro-adhesive stress) PDF reported in Fig. S11(A) "

@@ -47,7 +47,9 @@ SI_NOTES: Mapping[str, tuple[str, str]] = {
     "S8": ("SI Fig. S8",
            "As S6. The SI does not say how its density is normalised; drawn here per unit "
            "contact area (the CSV holds both normalisations)."),
-    "S9": ("SI Fig. S9", "As S6: calibrated spectrum, BEM overlay."),
+    "S9": ("SI Fig. S9",
+           "As S6: calibrated spectrum, BEM overlay. Also the mean field for the fingerprint spectrum "
+           "(not in the SI): the SI's low stresses need gaps of tens of um, which only that spectrum has."),
     "S10": ("SI Fig. S10", "As S6: calibrated spectrum, BEM overlay."),
     "S11": ("SI Fig. S11",
             "The SI's BEM surface of main Fig. 2 is not available: a surface of the calibrated "

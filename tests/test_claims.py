@@ -54,21 +54,48 @@ def test_s6_verdict_follows_the_area_factor(tmp_path, factor, holds):
     assert result.holds is holds and f"x{factor:.2f}" in result.reason
 
 
-def test_s9_verdict_integrates_the_stress_density_between_1_and_100_pa(tmp_path):
+def _s9_tables(tmp_path, inside, fingerprint_inside):
+    """S9 tables whose mean-field densities put ``inside`` (calibrated) and ``fingerprint_inside``
+    (fingerprint) of the area uniformly on [1, 100] Pa and the rest uniformly on 1e3-1e4 Pa."""
     stress = np.geomspace(0.1, 1e5, 400)
-    for inside, holds in ((0.8, True), (0.2, False)):
-        # a density with weight `inside` spread uniformly on [1, 100] Pa and the rest at 1e3-1e4 Pa
-        density = np.where((stress >= 1) & (stress <= 100), inside / 99.0, 0.0)
-        density += np.where((stress >= 1e3) & (stress <= 1e4), (1 - inside) / 9e3, 0.0)
-        _write(tmp_path, "S9_theory", pd.DataFrame({"voltage_v": 100.0, "adhesive_stress_pa": stress,
-                                                    "pdf_per_pa": density}))
-        _write(tmp_path, "S9_weights", pd.DataFrame([
-            {"source": "mean field", "voltage_v": 100.0, "above_range_weight": 0.0, "max_field_v_per_m": 5e8,
-             "max_stress_pa": 5.5e5, "rms_height_m": np.nan},
-            {"source": "BEM", "voltage_v": 100.0, "above_range_weight": 0.0, "max_field_v_per_m": 5e8,
-             "max_stress_pa": 5.5e5, "rms_height_m": 1e-6}]))
-        result = claims.verdict(next(c for c in claims.CLAIMS if c.figure_id == "S9"), tmp_path)
-        assert result.holds is holds, result.reason
+
+    def density(share):
+        return (np.where((stress >= 1) & (stress <= 100), share / 99.0, 0.0)
+                + np.where((stress >= 1e3) & (stress <= 1e4), (1 - share) / 9e3, 0.0))
+
+    row = {"voltage_v": 100.0, "above_range_weight": 0.0, "max_field_v_per_m": 5e8, "max_stress_pa": 5.5e5}
+    for name, share in (("S9_theory", inside), ("S9_fingerprint", fingerprint_inside)):
+        _write(tmp_path, name, pd.DataFrame({"voltage_v": 100.0, "adhesive_stress_pa": stress,
+                                             "pdf_per_pa": density(share)}))
+    _write(tmp_path, "S9_weights", pd.DataFrame([{"source": "mean field", **row, "rms_height_m": np.nan},
+                                                 {"source": "BEM", **row, "rms_height_m": 1e-6}]))
+    _write(tmp_path, "S9_fingerprint_weights", pd.DataFrame([{"source": "mean field", **row, "rms_height_m": 2e-5}]))
+    return claims.verdict(next(c for c in claims.CLAIMS if c.figure_id == "S9"), tmp_path)
+
+
+@pytest.mark.parametrize("inside, fingerprint_inside", [(0.8, 0.3), (0.2, 0.9)])
+def test_s9_verdict_integrates_the_stress_density_between_1_and_100_pa_for_both_spectra(
+        tmp_path, inside, fingerprint_inside):
+    result = _s9_tables(tmp_path, inside, fingerprint_inside)
+    assert result.holds is (inside > claims.MOST), result.reason  # the verdict is the calibrated spectrum's
+    calibrated, fingerprint = result.reason.split("With the fingerprint spectrum")
+    # the uniform density's edges at 1 and 100 Pa fall between grid points: the cut integral gives the share
+    # to the two digits printed
+    assert f"{inside:.2g} of the nominal area has 1-100 Pa" in calibrated and "at most" not in calibrated
+    assert f"{fingerprint_inside:.2g} of the nominal area has 1-100 Pa" in fingerprint
+    assert "h_rms 20 um" in fingerprint
+    assert ("the claim holds there" in fingerprint) is (fingerprint_inside > claims.MOST)
+
+
+def test_stress_share_is_an_upper_bound_when_the_curve_stops_above_the_window():
+    stress = np.geomspace(200.0, 1e5, 50)
+    curve = pd.DataFrame({"adhesive_stress_pa": stress, "pdf_per_pa": 1.0 / (stress * np.log(500.0))})
+    share, bound, lowest = claims._stress_share(curve, pd.Series({"above_range_weight": 0.01}), 1.0, 100.0)
+    assert (share, bound, lowest) == (0.01, True, 200.0)  # only the gaps beyond the curve can be inside
+    # a window inside the curve, edges between grid points: the log-uniform density holds ln(10)/ln(500)
+    # there; the trapezoid rule in sigma over steps of 500**(1/49) overestimates 1/sigma by about 0.3 %
+    share, bound, _ = claims._stress_share(curve, pd.Series({"above_range_weight": 0.01}), 1e3, 1e4)
+    assert share == pytest.approx(np.log(10.0) / np.log(500.0), rel=5e-3) and not bound
 
 
 def test_gallery_lines_quote_the_claim_and_state_the_verdict(tmp_path):

@@ -10,7 +10,7 @@ import pytest
 import persson
 from compare.cache import DataCache, parameter_hash
 from compare.config import RunConfig
-from compare.figures import s5_frequency, slope_dependence
+from compare.figures import s5_frequency, s9_stress, slope_dependence
 from compare.figures.comparison import continuous_weight_below
 from compare.figures.densities import parameters as density_parameters
 from compare.figures.densities.tables import figure_tables, shared_tables
@@ -18,7 +18,7 @@ from compare.figures.densities.theory import mean_field_solutions
 from compare.finger_setup import FINGER, SEPARATION_RANGE_IN_HRMS
 from persson import presets
 from persson.contact import DEFAULT_GAMMA
-from persson.electro import VACUUM_PERMITTIVITY, crossover_frequency, electrical_thickness
+from persson.electro import VACUUM_PERMITTIVITY, Electroadhesion, crossover_frequency, electrical_thickness
 from persson.meanfield import MeanField
 
 
@@ -228,6 +228,26 @@ def test_theory_stress_density_ends_at_sigma_max_and_is_normalised(tables):
     weights = _weights(tables, "mean field", 100.0)
     assert weights.max_stress_pa == pytest.approx(sigma_max, rel=1e-12)
     integral = _log_trapezoid(curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy())
+    assert integral + weights.area_fraction + _outside(weights) == pytest.approx(1.0, abs=2e-3)
+
+
+def test_s9_fingerprint_overlay_is_the_mean_field_of_the_fingerprint_spectrum(tiny):
+    data = s9_stress.fingerprint_tables(tiny)
+    weights = data["fingerprint_weights"].set_index("voltage_v").loc[100.0]
+    psd = presets.fingerprint_psd()
+    assert weights.rms_height_m == pytest.approx(psd.h_rms(), rel=1e-12)
+    # an independent solve with the same skin, pressure and law (SI B4 with the SI's h0)
+    law = Electroadhesion(100.0, h0=presets.SI_H0, mode="ac")
+    resolution = density_parameters.RESOLUTIONS["tiny"]
+    solution = MeanField(psd, presets.finger_skin(), q_points=resolution.q_points).solve(presets.NOMINAL_PRESSURE, law)
+    assert weights.area_fraction == pytest.approx(solution.area_fraction, rel=1e-12)
+    curve = data["fingerprint"]
+    stress = curve.adhesive_stress_pa.to_numpy()
+    # the curve spans the stresses of its own separation range, in units of the fingerprint's h_rms
+    smallest_gap, largest_gap = (factor * psd.h_rms() for factor in SEPARATION_RANGE_IN_HRMS)
+    for value, gap in ((stress[-1], smallest_gap), (stress[0], largest_gap)):
+        assert value == pytest.approx(law.max_stress * (presets.SI_H0 / (gap + presets.SI_H0)) ** 2, rel=1e-9)
+    integral = _log_trapezoid(stress, curve.pdf_per_pa.to_numpy())
     assert integral + weights.area_fraction + _outside(weights) == pytest.approx(1.0, abs=2e-3)
 
 

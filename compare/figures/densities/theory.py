@@ -7,13 +7,17 @@ import pandas as pd
 from compare.figures.comparison import outside_range_weights
 from compare.figures.densities.parameters import (DENSITY_NAMES, ELECTROADHESION_MODE, PRESSURE_RANGE_IN_RMS,
                                                   SETUP, VOLTAGES)
+from compare.finger_setup import FingerSetup
 from persson.meanfield import MeanField, MeanFieldSolution
 
 
-def mean_field_solutions(q_points: int) -> dict[float, MeanFieldSolution]:
-    """The mean-field solution at ``p0`` for each voltage of :data:`VOLTAGES` (``q_points`` q nodes)."""
-    model = MeanField(SETUP.spectrum, SETUP.solid, q_points=q_points)
-    return {v: model.solve(SETUP.pressure, SETUP.law(v, ELECTROADHESION_MODE)) for v in VOLTAGES}
+def mean_field_solutions(q_points: int, setup: FingerSetup = SETUP) -> dict[float, MeanFieldSolution]:
+    """The mean-field solution at ``p0`` for each voltage of :data:`VOLTAGES` (``q_points`` q nodes).
+
+    ``setup`` is the figures' :data:`SETUP` unless a figure overlays another (S9: the fingerprint spectrum).
+    """
+    model = MeanField(setup.spectrum, setup.solid, q_points=q_points)
+    return {v: model.solve(setup.pressure, setup.law(v, ELECTROADHESION_MODE)) for v in VOLTAGES}
 
 
 def pressure_axis_limit(solutions: dict[float, MeanFieldSolution]) -> float:
@@ -21,9 +25,11 @@ def pressure_axis_limit(solutions: dict[float, MeanFieldSolution]) -> float:
     return PRESSURE_RANGE_IN_RMS * max(np.sqrt(2.0 * s.pressure_variance) for s in solutions.values())
 
 
-def theory_tables(solutions: dict[float, MeanFieldSolution], points: int) -> dict[str, pd.DataFrame]:
-    """The mean-field curves of the five densities (:data:`DENSITY_NAMES`), long format over voltage."""
-    separations = np.geomspace(*SETUP.separation_range(), points)
+def theory_tables(solutions: dict[float, MeanFieldSolution], points: int,
+                  setup: FingerSetup = SETUP) -> dict[str, pd.DataFrame]:
+    """The mean-field curves of the five densities (:data:`DENSITY_NAMES`), long format over voltage,
+    over the separation range of ``setup`` (the one the ``solutions`` were solved for)."""
+    separations = np.geomspace(*setup.separation_range(), points)
     pressures = np.linspace(0.0, pressure_axis_limit(solutions), points)
     tables = {name: [] for name in DENSITY_NAMES}
     for voltage, solution in solutions.items():
@@ -49,13 +55,14 @@ def theory_tables(solutions: dict[float, MeanFieldSolution], points: int) -> dic
     return {name: pd.concat(frames, ignore_index=True) for name, frames in tables.items()}
 
 
-def theory_weights(solutions: dict[float, MeanFieldSolution]) -> pd.DataFrame:
-    """The mean-field rows of the ``weights`` table (see :mod:`compare.figures.densities`)."""
+def theory_weights(solutions: dict[float, MeanFieldSolution], setup: FingerSetup = SETUP) -> pd.DataFrame:
+    """The mean-field rows of the ``weights`` table (see :mod:`compare.figures.densities`); the weights
+    outside the curves are those outside the separation range of ``setup``."""
     rows = []
     for voltage, solution in solutions.items():
         law = solution.electroadhesion
         distribution = solution.separation_distribution
-        below, above = outside_range_weights(distribution, SETUP.separation_range())
+        below, above = outside_range_weights(distribution, setup.separation_range())
         rows.append({"source": "mean field", "voltage_v": voltage,
                      "area_fraction": solution.separation_delta_weight,
                      "continuous_weight": distribution.continuous_weight,
