@@ -141,22 +141,27 @@ def _s8_stress_of_order_modulus(data_dir: Path) -> Verdict:
                           "surfaces, which is not of order unity.")
 
 
+def _window_integral(stress: np.ndarray, values: np.ndarray, low: float, high: float) -> float:
+    """Trapezoid integral over sigma of ``values`` (on the increasing ``stress`` grid, Pa) from ``low`` to
+    ``high`` Pa, cut there (values at the cuts interpolated in log sigma); 0 where the grid misses the window."""
+    start, end = np.clip([low, high], stress[0], stress[-1])
+    if end <= start:
+        return 0.0
+    points = np.concatenate(([start], stress[(stress > start) & (stress < end)], [end]))
+    return float(np.trapezoid(np.interp(np.log(points), np.log(stress), values), points))
+
+
 def _stress_share(curve: pd.DataFrame, weights: pd.Series, low: float, high: float) -> tuple[float, bool, float]:
     """Weight of the nominal area with stresses in [low, high] Pa from a mean-field P_sigma curve.
 
-    The density is integrated by the trapezoid rule on the curve's points, cut at ``low`` and ``high``
-    (values there interpolated in log sigma).  Gaps beyond the curve's separation range (weight
-    ``above_range_weight``) have a stress below the curve's lowest one: when that lowest stress is
-    above ``low`` they may lie inside the window, and their weight is added as an upper bound.
-    Returns ``(share, is_upper_bound, lowest stress on the curve in Pa)``.
+    The density is integrated by :func:`_window_integral` on the curve's points.  Gaps beyond the
+    curve's separation range (weight ``above_range_weight``) have a stress below the curve's lowest
+    one: when that lowest stress is above ``low`` they may lie inside the window, and their weight is
+    added as an upper bound.  Returns ``(share, is_upper_bound, lowest stress on the curve in Pa)``.
     """
     curve = curve.sort_values("adhesive_stress_pa")
-    stress, density = curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy()
-    inside = (stress > low) & (stress < high)
-    edges = np.clip([low, high], stress[0], stress[-1])
-    points = np.concatenate(([edges[0]], stress[inside], [edges[1]]))
-    values = np.interp(np.log(points), np.log(stress), density)
-    share = float(np.trapezoid(values, points)) if edges[1] > edges[0] else 0.0
+    stress = curve.adhesive_stress_pa.to_numpy()
+    share = _window_integral(stress, curve.pdf_per_pa.to_numpy(), low, high)
     lowest = float(stress[0])
     bound = lowest > low
     return share + (float(weights.above_range_weight) if bound else 0.0), bound, lowest
@@ -178,8 +183,11 @@ def _s9_most_area_low_stress(data_dir: Path) -> Verdict:
     gap = h0 * (np.sqrt(float(weights.max_stress_pa) / high) - 1.0)  # sigma = sigma_max h0^2/(u + h0)^2
     fingerprint = read_table(data_dir, "S9_fingerprint")
     fingerprint_weights = read_table(data_dir, "S9_fingerprint_weights").set_index("voltage_v").loc[100.0]
-    other, other_bound, other_lowest = _stress_share(fingerprint[fingerprint.voltage_v == 100.0],
-                                                     fingerprint_weights, low, high)
+    fingerprint = fingerprint[fingerprint.voltage_v == 100.0].sort_values("adhesive_stress_pa")
+    other, other_bound, other_lowest = _stress_share(fingerprint, fingerprint_weights, low, high)
+    stress = fingerprint.adhesive_stress_pa.to_numpy()
+    attraction = _window_integral(stress, stress * fingerprint.pdf_per_pa.to_numpy(), low, high)
+    mean_attraction = float(fingerprint_weights.mean_adhesive_stress_pa)
     window = f"{low:g}-{high:g} Pa"
     return Verdict(holds, f"in the mean field at 100 V {'at most ' if bound else ''}{share:.2g} of the nominal area "
                           f"has {window} with the calibrated spectrum (the smallest stress on the free surface is "
@@ -188,7 +196,9 @@ def _s9_most_area_low_stress(data_dir: Path) -> Verdict:
                           f"fingerprint spectrum of the overlay (h_rms {fingerprint_weights.rms_height_m * 1e6:.3g} um, "
                           f"same skin, pressure and law) {'at most ' if other_bound else ''}{other:.2g} of the nominal "
                           f"area has {window} (smallest stress {other_lowest:.3g} Pa): the claim "
-                          f"{'holds' if other > MOST else 'does not hold'} there (most: above {MOST:.0%}).")
+                          f"{'holds' if other > MOST else 'does not hold'} there (most: above {MOST:.0%}), and that "
+                          f"area carries {attraction / mean_attraction:.2g} of the mean attraction <sigma_adh> = "
+                          f"{mean_attraction:.3g} Pa (the SI: a negligible contribution).")
 
 
 def _s10_near_max(data_dir: Path) -> Verdict:

@@ -1,6 +1,7 @@
 """The SI-claim verdicts: quotes are the SI's words, verdicts follow the data they read."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -63,7 +64,8 @@ def _s9_tables(tmp_path, inside, fingerprint_inside):
         return (np.where((stress >= 1) & (stress <= 100), share / 99.0, 0.0)
                 + np.where((stress >= 1e3) & (stress <= 1e4), (1 - share) / 9e3, 0.0))
 
-    row = {"voltage_v": 100.0, "above_range_weight": 0.0, "max_field_v_per_m": 5e8, "max_stress_pa": 5.5e5}
+    row = {"voltage_v": 100.0, "above_range_weight": 0.0, "max_field_v_per_m": 5e8, "max_stress_pa": 5.5e5,
+           "mean_adhesive_stress_pa": 5e3}
     for name, share in (("S9_theory", inside), ("S9_fingerprint", fingerprint_inside)):
         _write(tmp_path, name, pd.DataFrame({"voltage_v": 100.0, "adhesive_stress_pa": stress,
                                              "pdf_per_pa": density(share)}))
@@ -84,6 +86,10 @@ def test_s9_verdict_integrates_the_stress_density_between_1_and_100_pa_for_both_
     assert f"{inside:.2g} of the nominal area has 1-100 Pa" in calibrated and "at most" not in calibrated
     assert f"{fingerprint_inside:.2g} of the nominal area has 1-100 Pa" in fingerprint
     assert "h_rms 20 um" in fingerprint
+    # int sigma P dsigma over [1, 100] Pa of the uniform part: share (100^2 - 1)/(2 99) = 50.5 share Pa; the
+    # density's jump at 100 Pa, cut between grid points (steps of 3.5 %), costs about 1 % here
+    carried = float(re.search(r"carries ([0-9.e-]+) of the mean attraction", fingerprint).group(1))
+    assert carried == pytest.approx(fingerprint_inside * 50.5 / 5e3, rel=3e-2)
     assert ("the claim holds there" in fingerprint) is (fingerprint_inside > claims.MOST)
 
 
