@@ -50,13 +50,15 @@ _FINGERPRINT_WORDS = (f"fingerprint spectrum ({_FINGERPRINT_TERMS['h_rms']}, {_F
                       f"{_FINGERPRINT_TERMS['H']})")
 _FINGERPRINT_STYLE = {**THEORY, "color": "tab:brown", "linestyle": "-."}
 
+_SI_BAND = f"{SI_STRESS_RANGE[0]:g}-{SI_STRESS_RANGE[1]:g} Pa"
+
 CAPTION = caption("Continuous part of the density P_sigma of the electroadhesive stress, log-log, at "
                   "V0 = 100 V (SI Fig. S9); dashed: sigma_max = eps0 V0^2/(4 h0^2), where the contact "
-                  f"area sits as a delta. Dash-dotted (brown): the mean field for the {_FINGERPRINT_WORDS}, "
-                  f"same skin, pressure and law, theory only: the SI's {SI_STRESS_RANGE[0]:g}-{SI_STRESS_RANGE[1]:g} Pa "
-                  "needs gaps of tens of um, "
-                  "which this spectrum has and the calibrated one does not.")
-LEGEND_HEADROOM_DECADES = 2.5
+                  f"area sits as a delta; grey band: the SI's {_SI_BAND}. Dash-dotted (brown): the mean field "
+                  f"for the {_FINGERPRINT_WORDS}, same skin, pressure and law, theory only: the SI's {_SI_BAND} "
+                  "needs gaps of tens of um, which this spectrum has and the calibrated one does not.")
+
+LEGEND_HEADROOM_DECADES = 3.0
 """Decades of the value axis above the highest curve (the fingerprint peak): room for the legend."""
 
 PARAMETERS = {**parameters.PARAMETERS, "fingerprint_psd": FINGERPRINT.spectrum}
@@ -79,7 +81,7 @@ def compute(config: RunConfig) -> dict[str, pd.DataFrame]:
 
 
 def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
-    """Log-log P_sigma with the dashed line at sigma_max and the fingerprint spectrum's curve."""
+    """Log-log P_sigma with the dashed line at sigma_max, the SI's stress band and the fingerprint spectrum's curve."""
     fig = plot_density(data, "stress")
     ax = fig.axes[0]
     curve, weights = data["fingerprint"], data["fingerprint_weights"].set_index("voltage_v")
@@ -88,6 +90,7 @@ def plot(data: dict[str, pd.DataFrame], config: RunConfig) -> Figure:
         ax.plot(rows.adhesive_stress_pa, rows.pdf_per_pa, **_FINGERPRINT_STYLE,
                 label=f"{voltage:g} V mean field, fingerprint ({_FINGERPRINT_TERMS['h_rms']}); "
                       f"$A/A_0$ {weights.loc[voltage].area_fraction:.2g}")
+    ax.axvspan(*SI_STRESS_RANGE, color="0.92", zorder=0, label=f"SI: {_SI_BAND} in most of the area")
     top = max(float(curve.pdf_per_pa.max()), float(data["theory"].pdf_per_pa.max()))
     ax.set_ylim(top * 10.0 ** -VISIBLE_DECADES, top * 10.0 ** LEGEND_HEADROOM_DECADES)
     ax.legend(loc="upper right", fontsize=5.5)
