@@ -210,8 +210,26 @@ class DataCache:
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise CacheEntryError(f"structure differs from the manifest: {type(exc).__name__}: {exc}") from None
 
-    def store(self, figure_id: str, key: str, data: Mapping[str, pd.DataFrame]) -> Path:
+    def computation(self, figure_id: str, key: str) -> dict[str, Any]:
+        """The computation record stored with the entry (:meth:`store`'s ``computed``; empty when none).
+
+        Read from the manifest without checking the content: call it after :meth:`verify` or
+        :meth:`load` accepted the entry.  A record that cannot be read is reported as empty.
+        """
+        try:
+            with zipfile.ZipFile(self.path(figure_id, key)) as archive:
+                record = json.loads(archive.read(_MANIFEST).decode("utf-8")).get("computed", {})
+        except (OSError, zipfile.BadZipFile, KeyError, UnicodeDecodeError, ValueError, AttributeError):
+            return {}
+        return record if isinstance(record, dict) else {}
+
+    def store(self, figure_id: str, key: str, data: Mapping[str, pd.DataFrame],
+              computed: Mapping[str, Any] | None = None) -> Path:
         """Write the data atomically (:func:`persson.files.atomic_write`) and return the file path.
+
+        ``computed`` (JSON values) records how the data were made: the git commit, wall seconds,
+        mode and jobs of the computation (:func:`compare.runner.build_figure`); it is part of the
+        manifest and of its content hash, and :meth:`computation` returns it.
 
         Raises
         ------
@@ -225,6 +243,8 @@ class DataCache:
         tables = [_table_manifest(figure_id, number, name, frame, members)
                   for number, (name, frame) in enumerate(data.items())]
         manifest = {"format": CACHE_FORMAT, "figure": figure_id, "key": key, "tables": tables}
+        if computed:
+            manifest["computed"] = json.loads(canonical_json(dict(computed)))
         manifest["sha256"] = _content_hash(manifest, members)
         path = self.path(figure_id, key)
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -54,8 +54,8 @@ def _parser() -> argparse.ArgumentParser:
     make.add_argument("--force", action="store_true", help="recompute even if cached")
     make.add_argument("--executor", choices=EXECUTORS, default="process",
                       help="executor figures use for their internal parallel work (default process)")
-    make.add_argument("--output", type=_output_path, default=Path("figures"), metavar="DIR",
-                      help="output directory (default ./figures)")
+    make.add_argument("--output", type=_output_path, default=None, metavar="DIR",
+                      help="output directory (default ./figures for --full, ./figures/quick, ./figures/tiny)")
     return parser
 
 

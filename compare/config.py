@@ -24,6 +24,11 @@ EXECUTORS = ("process", "thread", "serial", "dask")
 
 _T = TypeVar("_T")
 
+OUTPUT_DIRS = {"full": Path("figures"), "quick": Path("figures") / "quick", "tiny": Path("figures") / "tiny"}
+"""Default output directory per mode (relative to the working directory): the full-mode build is the
+gallery ``figures/``; quick and tiny builds go to their own subdirectories, so that a quick
+regeneration never overwrites the committed full-mode figures."""
+
 
 @dataclass(frozen=True)
 class EnsembleSize:
@@ -68,9 +73,9 @@ class RunConfig:
         Number of worker processes or threads (>= 1).
     executor : {"process", "thread", "serial", "dask"}
         Executor a figure uses for its internal parallel work (see :func:`open_executor`).
-    output_dir : pathlib.Path
+    output_dir : pathlib.Path, optional
         Directory receiving ``<id>.png``, ``<id>.pdf``, ``data/<id>_<key>.csv`` and the cache
-        ``.cache/``.  A string is converted to a Path.
+        ``.cache/``; default :data:`OUTPUT_DIRS` of the mode.  A string is converted to a Path.
     force : bool
         Recompute every figure even when its data are cached.
     """
@@ -78,7 +83,7 @@ class RunConfig:
     mode: str = "quick"
     jobs: int = 1
     executor: str = "process"
-    output_dir: Path = Path("figures")
+    output_dir: Path | None = None
     force: bool = False
 
     def __post_init__(self) -> None:
@@ -90,6 +95,8 @@ class RunConfig:
             raise ValueError(f"executor must be one of {EXECUTORS}, got {self.executor!r}")
         if not isinstance(self.force, bool):
             raise ValueError(f"force must be True or False, got {self.force!r}")
+        if self.output_dir is None:
+            object.__setattr__(self, "output_dir", OUTPUT_DIRS[self.mode])
         if not isinstance(self.output_dir, (str, Path)):
             raise ValueError(f"output_dir must be a path, got {self.output_dir!r}")
         object.__setattr__(self, "output_dir", Path(self.output_dir))

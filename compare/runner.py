@@ -145,6 +145,7 @@ def build_figure(figure_id: str, entry: Any, config: RunConfig) -> FigureOutcome
         header = {"figure": figure_id, "title": figure.TITLE, "caption": figure.CAPTION,
                   "mode": config.mode, "version": persson.__version__,
                   "git_commit": source["git_commit"] or "unknown", "git_dirty": source["git_dirty"],
+                  **_computation_header(cache.computation(figure_id, key)),
                   "cache_key": key, "parameters": parameters,
                   "read_with": 'pandas.read_csv(path, comment="#")'}
         try:
@@ -162,10 +163,28 @@ def build_figure(figure_id: str, entry: Any, config: RunConfig) -> FigureOutcome
     return FigureOutcome(figure_id, status, time.perf_counter() - start, tuple(files))
 
 
+COMPUTATION_FIELDS = ("computed_commit", "computed_dirty", "compute_seconds", "compute_jobs", "compute_executor")
+"""CSV header lines that say how the data were computed (which may predate the commit that wrote the file)."""
+
+
+def _computation_header(record: Mapping[str, Any]) -> dict[str, Any]:
+    """The :data:`COMPUTATION_FIELDS` of a cache entry's computation record ("unknown" where missing)."""
+    return {field: record.get(field, "unknown") for field in COMPUTATION_FIELDS}
+
+
 def _compute_and_cache(figure: Any, key: str, cache: DataCache, config: RunConfig) -> dict[str, pd.DataFrame]:
-    """Compute the figure's data, store them, and return what the cache gives back."""
+    """Compute the figure's data, store them with their computation record, and return what the cache gives back.
+
+    The record (:data:`COMPUTATION_FIELDS`): the git commit and dirty flag of the code that
+    computed, the wall seconds of ``compute(config)``, and the jobs and executor it ran with.
+    """
     figure_id = figure.FIGURE_ID
-    cache.store(figure_id, key, check_figure_data(figure_id, figure.compute(config)))
+    source, start = build_info(), time.perf_counter()
+    data = check_figure_data(figure_id, figure.compute(config))
+    record = {"computed_commit": source["git_commit"] or "unknown", "computed_dirty": source["git_dirty"],
+              "compute_seconds": round(time.perf_counter() - start, 1), "compute_jobs": config.jobs,
+              "compute_executor": config.executor}
+    cache.store(figure_id, key, data, computed=record)
     try:
         return cache.verify(figure_id, key)  # the CSVs and the plot use what was cached
     except CacheEntryError as exc:

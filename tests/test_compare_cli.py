@@ -24,7 +24,7 @@ from compare.cli import main, parse_command
 from compare.config import RunConfig, SerialExecutor, open_executor
 from compare.figures.schematics import ELEMENT_COLUMNS
 from compare.registry import FIGURES, figure_ids, load_figure
-from compare.runner import lock_output, make_figures, usable_cores
+from compare.runner import COMPUTATION_FIELDS, lock_output, make_figures, usable_cores
 
 FAST_ID = "S2"  # a registered figure that builds in well under a second
 
@@ -106,10 +106,14 @@ def test_python_dash_m_compare_list_runs():
     assert set(FIGURES) <= {line.split()[0] for line in result.stdout.splitlines() if line.strip()}
 
 
-def test_no_subcommand_means_make_quick_into_figures():
+def test_no_subcommand_means_make_quick_into_figures_quick():
     args = parse_command([])
     assert (args.command, args.mode, args.ids, args.output, args.jobs, args.force, args.executor) == \
-        ("make", "quick", [], Path("figures"), 1, False, "process")
+        ("make", "quick", [], None, 1, False, "process")
+    # no --output: each mode has its own directory, the full build is the gallery figures/
+    assert RunConfig(mode=args.mode).output_dir == Path("figures/quick")
+    assert RunConfig(mode="full").output_dir == Path("figures")
+    assert RunConfig(mode="tiny").output_dir == Path("figures/tiny")
     args = parse_command(["S1", "--full", "--jobs", "3", "--executor", "thread", "--force"])
     assert (args.command, args.ids, args.mode, args.jobs, args.executor, args.force) == \
         ("make", ["S1"], "full", 3, "thread", True)
@@ -135,6 +139,11 @@ def test_make_one_figure_writes_png_pdf_and_csv_with_header(tmp_path, capsys):
     assert header["cache_key"] == parameter_hash(FAST_ID, "tiny", persson.__version__, {})
     assert header["title"] == load_figure(FAST_ID).TITLE
     assert header["read_with"] == 'pandas.read_csv(path, comment="#")'
+    # how the data were computed: the computing commit, its wall time, the jobs and executor
+    assert header["computed_commit"] == (build_info()["git_commit"] or "unknown")
+    assert header["computed_dirty"] == json.dumps(build_info()["git_dirty"])
+    assert float(header["compute_seconds"]) >= 0.0
+    assert (header["compute_jobs"], header["compute_executor"]) == ("1", "process")
     frame = pd.read_csv(csv, comment="#")
     assert tuple(frame.columns) == ELEMENT_COLUMNS and len(frame) > 10
     assert not (tmp_path / "S1.png").exists()  # only the requested figure
@@ -151,6 +160,8 @@ def test_second_make_uses_the_cache_and_force_recomputes(tmp_path, capsys):
     assert _make(tmp_path, registry=registry) == 0
     assert _status_of(capsys.readouterr().out, "Count") == "cached" and counting.computed == 1
     assert csv.exists() and (tmp_path / "Count.png").exists()  # redrawn and rewritten from the cache
+    computed = {k: v for k, v in read_csv_header(csv).items() if k.startswith("comput")}
+    assert set(computed) == set(COMPUTATION_FIELDS) and "unknown" not in computed.values()
     pd.testing.assert_frame_equal(read_data_csv(csv), pd.DataFrame({"x": [0.0, 1.0, 2.0],
                                                                     "y": [0.0, 1.0, 4.0]}))
     assert _make(tmp_path, "--force", registry=registry) == 0

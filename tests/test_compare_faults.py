@@ -17,6 +17,7 @@ import logging
 import multiprocessing
 import os
 import pickle
+import re
 import signal
 import subprocess
 import sys
@@ -99,9 +100,13 @@ def _kill_leftovers(left: list[tuple[int, str]]) -> None:
             pass
 
 
+_TIMING_LINES = re.compile(rb"^(# compute_seconds: .*|- Computed: .*)\n", re.MULTILINE)
+"""The lines that record a wall time (CSV headers, gallery): they differ between two identical runs."""
+
+
 def _files(root: Path) -> dict[str, bytes]:
-    """Every output file below ``root`` by relative path, the cache excluded."""
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
+    """Every output file below ``root`` by relative path, the cache excluded, without its wall-time lines."""
+    return {str(p.relative_to(root)): _TIMING_LINES.sub(b"", p.read_bytes()) for p in sorted(root.rglob("*"))
             if p.is_file() and ".cache" not in p.relative_to(root).parts}
 
 

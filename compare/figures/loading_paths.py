@@ -58,10 +58,12 @@ APPROACH_SEPARATIONS = (0.9, 0.6, 0.3)
 """Mean separations of the displacement-controlled approach at 400 V, in units of the highest summit
 ``max(h) - <h>`` (first contact)."""
 
-ENSEMBLES = {"tiny": (32, 2), "quick": (320, 4), "full": (1024, 8)}
+ENSEMBLES = {"tiny": (32, 2), "quick": (320, 4), "full": (512, 8)}
 """Per mode: grid nodes per axis and realisations (quick: the smallest grid carrying the whole spectrum; four
-realisations, as with two the Student-t intervals (t = 12.7) span decades; the 400 V paths are the longest part of
-a quick build)."""
+realisations, as with two the Student-t intervals span decades).  A realisation is fourteen solves, most of them
+near full contact at high voltage, so each costs thousands of steps: full mode stays at 512^2 with eight
+realisations (at 1024^2 the paths alone would exceed the full build's budget on two cores); the ``convergence``
+figure gives the grid dependence of the 400 V area."""
 
 TOLERANCE = 1e-8
 """Relative force-residual tolerance of the solves."""
