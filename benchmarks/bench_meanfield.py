@@ -26,11 +26,12 @@ import numpy as np
 import persson
 from persson import presets
 
-REFERENCE_COMMIT = "87d41b7a4ee17a61cb5c01f21d43abf8f2accb3b"
-"""The mean field before the second speed-up (every scan point of a solve evaluated, separation
-rows by ``numpy.bincount``, uncapped exponents in the ``P_u`` quadrature); the first speed-up
-(root refinement from the scan values, sweep ends from the table) started from
-``b67e75fec41ec520528e0c3d8f7fcce4486ed54c``."""
+REFERENCE_COMMIT = "fb3aeb44f42497d2c5e7c14ffd57e3893c94b7fd"
+"""The mean field before the third speed-up (issue 16, item 3): the code this benchmark calls "old".
+The second speed-up started from ``87d41b7a4ee17a61cb5c01f21d43abf8f2accb3b`` (which evaluated every
+scan point of a solve, built the separation rows by ``numpy.bincount`` and left the exponents of
+the ``P_u`` quadrature uncapped), the first (root refinement from the scan values, sweep ends from
+the table) from ``b67e75fec41ec520528e0c3d8f7fcce4486ed54c``."""
 
 _ROOT = Path(__file__).resolve().parents[1]
 

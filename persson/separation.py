@@ -307,7 +307,8 @@ class _SeparationTerms(NamedTuple):
     coefficient: np.ndarray  # quadrature weight in t (Pa) times m (m/Pa): metres per unit of I
     row_zero: np.ndarray     # mask of the terms of row 0
     offset: np.ndarray       # -ln t in units of the kernel table's spacing
-    row_starts: np.ndarray   # index of the first term of each row that has terms
+    row_first: np.ndarray    # index of the first term of each row (terms are grouped by row)
+    row_counts: np.ndarray   # number of terms of each row (0 for the last)
 
 
 @dataclass(frozen=True, eq=False)
@@ -370,9 +371,10 @@ class SeparationGrid:
         rows = np.concatenate((node_rows, mid_rows))
         order = np.argsort(rows, kind="stable")  # grouped by row, for numpy.add.reduceat
         rows, log_t, coefficient = rows[order], log_t[order], coefficient[order]
+        counts = np.bincount(rows, minlength=n)
         terms = _SeparationTerms(rows=rows, log_t=log_t, coefficient=coefficient, row_zero=rows == 0,
                                  offset=-self.kernel._inverse_step * log_t,
-                                 row_starts=np.flatnonzero(np.diff(rows, prepend=-1)))
+                                 row_first=np.cumsum(counts) - counts, row_counts=counts)
         object.__setattr__(self, "_terms", terms)
         object.__setattr__(self, "_first_t", np.diagonal(t[:, 1:]).copy())  # t(q_k+1) of row k
 
@@ -404,25 +406,44 @@ class SeparationGrid:
                    kernel=SeparationKernel(gamma))
 
     def _rows(self, rows, pressures):
-        """``u`` of the sub-problems ``rows`` (all rows, or row 0 alone) at ``pressures`` (m)."""
+        """``u`` of the sub-problems ``rows`` (increasing row indices) at ``pressures`` (m, one per row).
+
+        A sub-problem's terms are contiguous, so a subset of rows is gathered by index ranges;
+        each row sums exactly the terms it sums in the whole set (the same values in the same order).
+        """
         pressures = np.asarray(pressures, dtype=float)
         terms = self._terms
         # the kernel's table position of ln x = ln(p / 2) - ln t, term by term
         start = self.kernel.position(np.log(0.5 * pressures))
-        if rows.size == 1:
+        counts = terms.row_counts[rows]
+        if rows.size == 1 and rows[0] == 0:
             select = terms.row_zero
             values = self.kernel.of_position(start[0] + terms.offset[select])
             result = np.array([np.dot(terms.coefficient[select], values)])
-        else:
-            values = self.kernel.of_position(start.take(terms.rows) + terms.offset)
+        elif rows.size == self.q.size:  # every row: no gather
+            values = self.kernel.of_position(start.repeat(counts) + terms.offset)
             values *= terms.coefficient
-            result = np.zeros(rows.size)
-            result[terms.rows[terms.row_starts]] = np.add.reduceat(values, terms.row_starts)
+            result = self._row_sums(values, counts)
+        else:
+            first = terms.row_first[rows]
+            select = np.arange(int(np.sum(counts))) + (first - (np.cumsum(counts) - counts)).repeat(counts)
+            values = self.kernel.of_position(start.repeat(counts) + terms.offset.take(select))
+            values *= terms.coefficient.take(select)
+            result = self._row_sums(values, counts)
         has_interval = rows < self.q.size - 1
         k = rows[has_interval]
         result[has_interval] += self.midpoint_weight[k] * self.kernel.head_integral(pressures[has_interval],
                                                                                     self._first_t[k])
         return np.sqrt(np.pi) * result
+
+    @staticmethod
+    def _row_sums(values, counts):
+        """Sums of the consecutive runs of ``counts[i]`` terms of ``values`` (0 for an empty run)."""
+        result = np.zeros(counts.size)
+        filled = counts > 0
+        if np.any(filled):
+            result[filled] = np.add.reduceat(values, (np.cumsum(counts) - counts)[filled])
+        return result
 
     def mean_separation(self, pressure: float) -> float:
         """Mean interfacial separation ``u(p)`` in m for the whole spectrum (docs/theory.md §2.1).
@@ -485,16 +506,19 @@ class SeparationGrid:
         """
         require_positive("pressure", pressure, "Pa")
         areas = np.asarray(areas, dtype=float)
-        in_contact = areas > 0
-        sub_pressures = pressure / np.where(in_contact, areas, 1.0)
-        separations = np.where(in_contact, self.subproblem_separations(sub_pressures), 0.0)
-        separations[-1] = 0.0
         ends = _block_ends(areas)
         starts = np.concatenate(([0], ends[:-1]))
-        moment = separations * areas
         weights = areas[starts] - areas[ends]
         keep = weights > 0
         starts, ends, weights = starts[keep], ends[keep], weights[keep]
+        # only the sub-problems at block ends enter (merged blocks skip the rows inside them)
+        needed = np.union1d(starts, ends)
+        in_contact = areas[needed] > 0
+        sub_pressures = pressure / np.where(in_contact, areas[needed], 1.0)
+        separations = np.zeros(areas.size)
+        separations[needed] = np.where(in_contact, self._rows(needed, sub_pressures), 0.0)
+        separations[-1] = 0.0
+        moment = separations * areas
         mean_gaps = np.maximum(moment[starts] - moment[ends], 0.0) / weights
         widths = np.sqrt(0.5 * (self.roughness_variance[starts] + self.roughness_variance[ends]))
         centres, widths = _mean_preserving_folded_normals(mean_gaps, widths)
