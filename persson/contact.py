@@ -17,6 +17,7 @@ All stresses in Pa, wavevectors in 1/m, ``G`` in Pa^2.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -24,6 +25,7 @@ from scipy.special import erf, erfc
 
 # CORRECTIONS and DEFAULT_CORRECTION are re-exported: persson.contact is where callers import them from
 from .corrections import CORRECTIONS, DEFAULT_CORRECTION, Correction, get_correction  # noqa: F401
+from .corrections import InverseTable, _InverseTableCorrection
 from .validation import (
     describe,
     finite_array,
@@ -311,3 +313,45 @@ def corrected_variance(variance, pressure: float, correction: str = DEFAULT_CORR
 def _total_area(variance, pressure, hardness):
     areas = _contact_areas(variance, pressure, hardness)
     return areas.elastic + areas.plastic
+
+
+@dataclass(frozen=True, eq=False)
+class ElasticCorrection:
+    """``G~(G)`` of a tabulated correction at every pressure of elastic contact, from one table.
+
+    Without a hardness the area depends on ``G / p0^2`` only (``A = erf(p0 / (2 sqrt G))``,
+    docs/theory.md §1.1), so a correction defined through ``A`` (docs/theory.md §1.3) makes
+    ``G~ / p0^2`` one function of ``G / p0^2``.  It is tabulated once, at ``p0 = 1`` up to the
+    largest ``G / p0^2`` of any pressure in :data:`PRESSURE_RANGE`, with the spacing of the
+    per-pressure table of :func:`corrected_variance`; the two agree to the interpolation error of
+    that table (below 1e-9 relative in ``G~``, 1e-10 in ``A``).  Use :meth:`build`.
+
+    Attributes
+    ----------
+    table : persson.corrections.InverseTable
+        ``G~ / p0^2`` against ``G / p0^2`` (both in units of 1 Pa^2 at ``p0 = 1`` Pa).
+    """
+
+    table: InverseTable
+
+    @classmethod
+    def build(cls, correction: Correction, gamma: float, largest: float) -> "ElasticCorrection | None":
+        """The table of ``correction`` for uncorrected variances up to ``largest`` (Pa^2, > 0).
+
+        None where ``correction`` does not compute ``G~`` by the tabulated inversion of
+        :class:`persson.corrections.DifferentialCorrection` or ``GlobalCorrection`` (e.g.
+        :class:`persson.corrections.NoCorrection`, a protocol object of its own, or a subclass that
+        overrides ``corrected_variance``: it is then called at each pressure), or where the largest
+        ``G / p0^2`` leaves the float range.
+        """
+        ratio = largest / PRESSURE_RANGE[0] ** 2
+        tabulated = (isinstance(correction, _InverseTableCorrection)
+                     and type(correction).corrected_variance is _InverseTableCorrection.corrected_variance)
+        if not (tabulated and np.isfinite(ratio)):
+            return None
+        return cls(correction.inverse(ratio, 1.0, gamma, lambda g: _total_area(g, 1.0, None)))
+
+    def __call__(self, variance: np.ndarray, pressure: float) -> np.ndarray:
+        """``G~`` in Pa^2 at the uncorrected ``variance`` (Pa^2, >= 0, <= ``largest``) and ``pressure`` (Pa)."""
+        scale = pressure * pressure
+        return scale * self.table(variance / scale)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
 import numpy as np
@@ -108,17 +109,58 @@ class _InverseTableCorrection(ABC):
         g_in = np.asarray(variance, dtype=float)
         if g_in.size == 0 or np.max(g_in) <= 0:
             return g_in.copy()
+        return self.inverse(float(np.max(g_in)), pressure, gamma, area)(g_in)
+
+    def inverse(self, largest: float, pressure: float, gamma: float, area) -> "InverseTable":
+        """The tabulated inverse ``G~(G)`` for ``0 <= G <= largest`` (Pa^2), reusable at many ``G``.
+
+        :meth:`corrected_variance` is this table built for ``largest = max G`` and evaluated
+        once; the mean field builds it once for all pressures (see
+        :class:`persson.contact.ElasticCorrection`).
+
+        Parameters
+        ----------
+        largest : float
+            The largest uncorrected ``G`` the table must cover, in Pa^2 (> 0).
+        pressure, gamma, area
+            As in :meth:`corrected_variance`.
+        """
         lo = _SMALLEST_TABLE_RATIO * pressure**2
-        hi = max(float(np.max(g_in)), lo) * 1.01  # G(g) >= g (factor <= 1): g_hi = max G suffices
+        hi = max(largest, lo) * 1.01  # G(g) >= g (factor <= 1): g_hi = max G suffices
         log_lo, log_hi = np.log(lo), np.log(hi)
         log_g = np.linspace(log_lo, log_hi, max(int(np.ceil((log_hi - log_lo) / _TABLE_STEP)), 8) + 1)
         g_table = np.exp(log_g)
         g_of_table = self._uncorrected(log_g, g_table, lo, gamma, area)
+        return InverseTable(threshold=float(g_of_table[0]), full_contact_ratio=float(g_table[0] / g_of_table[0]),
+                            log_corrected=CubicSpline(np.log(g_of_table), log_g))
+
+
+@dataclass(frozen=True, eq=False)
+class InverseTable:
+    """``G~(G)`` of an :class:`_InverseTableCorrection`, tabulated (Pa^2 to Pa^2).
+
+    Attributes
+    ----------
+    threshold : float
+        ``G`` in Pa^2 at the table's first node, below which ``A = 1`` and ``G~ = G`` times
+        ``full_contact_ratio`` (1 up to the table's quadrature).
+    full_contact_ratio : float
+        ``G~ / G`` below ``threshold`` (dimensionless).
+    log_corrected : scipy.interpolate.CubicSpline
+        ``ln G~`` against ``ln G`` above ``threshold``.
+    """
+
+    threshold: float
+    full_contact_ratio: float
+    log_corrected: CubicSpline
+
+    def __call__(self, variance) -> np.ndarray:
+        """``G~`` (Pa^2) at the uncorrected ``variance`` (Pa^2, >= 0, at most the table's ``largest``)."""
+        g_in = np.asarray(variance, dtype=float)
         result = np.empty_like(g_in)
-        small = g_in <= g_of_table[0]
-        result[small] = g_in[small] * (g_table[0] / g_of_table[0])  # A = 1 there: G~ = G / S(1) = G
-        spline = CubicSpline(np.log(g_of_table), log_g)
-        result[~small] = np.exp(spline(np.log(g_in[~small])))
+        small = g_in <= self.threshold
+        result[small] = g_in[small] * self.full_contact_ratio  # A = 1 there: G~ = G / S(1) = G
+        result[~small] = np.exp(self.log_corrected(np.log(g_in[~small])))
         return result
 
 

@@ -38,6 +38,7 @@ from .contact import (
     DEFAULT_CORRECTION,
     DEFAULT_GAMMA,
     PRESSURE_RANGE,
+    ElasticCorrection,
     _contact_areas,
     check_correction,
     check_pressure,
@@ -661,6 +662,7 @@ class MeanField:
     _variance: np.ndarray = field(init=False, repr=False)
     _grid: SeparationGrid = field(init=False, repr=False)
     _correction: Correction = field(init=False, repr=False)
+    _elastic_correction: ElasticCorrection | None = field(init=False, repr=False)
 
     def __post_init__(self):
         check_psd(self.psd, attributes=[name for name in ("q_min", "q_max") if getattr(self, name) is None])
@@ -689,6 +691,9 @@ class MeanField:
         modulus = real_effective_modulus(self.solid, with_midpoints)
         object.__setattr__(self, "_q", q)
         object.__setattr__(self, "_variance", variance[::2])
+        # without a hardness the correction is one table in G / p^2 for all pressures
+        object.__setattr__(self, "_elastic_correction", None if self.hardness is not None else
+                           ElasticCorrection.build(self._correction, self.gamma, float(variance[-1])))
         object.__setattr__(self, "_grid", SeparationGrid.build(with_midpoints, variance, modulus,
                                                                roughness_variance, self.gamma))
 
@@ -741,7 +746,10 @@ class MeanField:
 
     def _state(self, pressure: float) -> _ContactState:
         """The state at a checked pressure (Pa; the scans stay below :meth:`_ceiling`)."""
-        variance = corrected_variance(self._variance, pressure, self._correction, self.gamma, self.hardness)
+        if self._elastic_correction is None:
+            variance = corrected_variance(self._variance, pressure, self._correction, self.gamma, self.hardness)
+        else:
+            variance = self._elastic_correction(self._variance, pressure)
         areas = _contact_areas(variance, pressure, self.hardness)
         area = areas.elastic + areas.plastic
         return _ContactState(pressure=pressure, corrected_variance=variance,

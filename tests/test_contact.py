@@ -11,6 +11,7 @@ from scipy.optimize import brentq
 from scipy.special import erf
 
 from persson.contact import (
+    ElasticCorrection,
     _plastic_image_areas,
     contact_areas,
     corrected_variance,
@@ -108,6 +109,41 @@ def test_differential_corrections_match_ode_integration(correction, hardness):
                          method="DOP853")
     result = corrected_variance(targets, pressure, correction, gamma, hardness)
     np.testing.assert_allclose(result, solution.y[0], rtol=1e-9)
+    if hardness is None:  # the mean field's single table in G / p^2 (tabulated up to far larger G / p^2)
+        table = ElasticCorrection.build(corrections.get_correction(correction), gamma, float(targets[-1]))
+        np.testing.assert_allclose(table(targets, pressure), solution.y[0], rtol=1e-9)
+
+
+@pytest.mark.parametrize("correction", ["yang-persson", "wang-muser", "xu"])
+def test_one_table_in_g_over_p_squared_serves_every_pressure(correction):
+    # Without a hardness A depends on G / p^2 only, so the mean field tabulates G~ / p^2 once
+    # (ElasticCorrection) instead of one table per pressure (corrected_variance, the plain path).
+    # Both interpolate the same G(G~) at different nodes, so they agree to that interpolation error,
+    # from the smallest admitted pressure (A ~ 3e-108) through small contact (A ~ 5e-4 at 15.5 kPa)
+    # to near full contact (A = 0.994 at 1e8 Pa) and the largest admitted pressure (A = 1).
+    gamma = 0.42
+    variance = stress_variance(PSD, LAYERED, _grid())
+    table = ElasticCorrection.build(corrections.get_correction(correction), gamma, float(variance[-1]))
+    for pressure in (1e-100, 1e-3, 1e2, 15.5e3, 1e6, 1e8, 1e9, 1e100):
+        plain = corrected_variance(variance, pressure, correction, gamma)
+        single = table(variance, pressure)
+        np.testing.assert_allclose(single, plain, rtol=1e-9, atol=0)
+        area = lambda g: erf(pressure / (2 * np.sqrt(g[1:])))
+        np.testing.assert_allclose(area(single), area(plain), rtol=1e-10, atol=0)
+
+
+def test_single_table_only_for_the_tabulated_inversion():
+    variance = 1e12
+    assert ElasticCorrection.build(corrections.get_correction("none"), 0.45, variance) is None
+    assert ElasticCorrection.build(HalfwayCorrection(), 0.45, variance) is not None
+
+    class Overridden(HalfwayCorrection):  # its own corrected_variance must be the one called
+        def corrected_variance(self, variance, pressure, gamma, area):
+            return np.full_like(variance, np.nan)
+
+    assert ElasticCorrection.build(Overridden(), 0.45, variance) is None
+    with pytest.raises(ValueError, match="correction 'toy-halfway'.*finite"):
+        MeanField(PSD, HALF_SPACE, correction=Overridden(), q_points=64).solve(1e4)
 
 
 def test_xu_correction_solves_its_fixed_point():

@@ -184,6 +184,23 @@ def test_folded_pieces_keep_their_mean_gaps():
     assert centres[-1] == pytest.approx(means[-1], rel=1e-2)
 
 
+@pytest.mark.parametrize("pressure", [1e2, 15.5e3, 1e6, 1e8])
+def test_separation_rows_of_a_subset_equal_those_of_all_rows(pressure):
+    # P_u evaluates only the sub-problems at the ends of its blocks; each row must sum the same terms
+    # as in the evaluation of every row (the plain path), so the values are equal to the last bit
+    mf = MeanField(SMOOTH, LAYERED)
+    grid = mf._grid
+    sub_pressures = pressure / mf._state(pressure).area
+    every = grid.subproblem_separations(sub_pressures)
+    n = grid.q.size
+    rng = np.random.default_rng(7)
+    for rows in (np.array([n - 1]), np.array([1, n - 2, n - 1]), np.sort(rng.choice(n, 37, replace=False)),
+                 np.arange(1, n)):
+        np.testing.assert_array_equal(grid._rows(rows, sub_pressures[rows]), every[rows])
+    assert grid.mean_separation(pressure) == pytest.approx(grid._rows(np.arange(n), np.full(n, pressure))[0],
+                                                           rel=1e-14)
+
+
 def test_quadrature_integrates_smooth_functions():
     d = MeanField(SMOOTH, HALF_SPACE).solve(15.5e3).separation_distribution
     nodes, weights = d.quadrature()
