@@ -76,8 +76,7 @@ def _table_lookup(position, table):
     done in place on ``position`` (a float array, overwritten).
     """
     values, slopes = table
-    np.minimum(position, values.size - 1.0, out=position)
-    np.maximum(position, 0.0, out=position)
+    np.clip(position, 0.0, values.size - 1.0, out=position)
     index = position.astype(np.intp)
     position -= index
     position *= slopes.take(index)
@@ -144,13 +143,14 @@ class SeparationKernel:
         ``ln x`` they came from (recomputed from ``position`` below the table when not given)."""
         position = np.asarray(position, dtype=float)
         shape, position = position.shape, position.reshape(-1)
-        below = position < 0.0
-        if np.any(below):
+        below = None
+        if position.size and position.min() < 0.0:  # rare: x < 1e-14
+            below = position < 0.0
             log_x = (position / self._inverse_step + self._log_x[0] if log_x is None
                      else np.broadcast_to(log_x, shape).reshape(-1))
             small = -self.gamma * log_x + self.small_x_constant
         value = np.exp(_table_lookup(position, self._values))
-        if np.any(below):
+        if below is not None:
             value = np.where(below, small, value)
         return value.reshape(shape)[()]
 
