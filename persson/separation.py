@@ -23,7 +23,9 @@ Theory: docs/theory.md §2.1-2.2:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 from typing import NamedTuple
+
 import numpy as np
 from scipy.special import erf, erfc, exp1
 
@@ -40,7 +42,9 @@ _BLOCK_LOG_DROP = 1e-5
 _WIDTH_REACH = 12.0
 _EXPONENT_CAP = 700.0  # z^2 in exp(-z^2) of the P_u quadrature capped: terms < 1e-304 do not count, and exp is slow where it underflows
 _NARROW_RATIO = 8.0  # u1 / h above which a Gaussian is integrated by Gauss-Hermite
-_HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
+_HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)
+_SERIES_REACH = 0.01  # u / (sqrt(2) h) up to which the P_u kernel is summed as a power series
+_SERIES_ORDER = 5  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
 
 
 def _gauss_legendre_tail(x: np.ndarray, integrand) -> np.ndarray:
@@ -280,18 +284,23 @@ class SeparationDistribution:
             base = u * (log_u[1] - log_u[0])
             base[0] = 0.5 * base[0] + lo  # first half-interval plus [0, lo] (density flat there)
             base[-1] *= 0.5
-            # folded Gaussian kernel exp(-(u - c)^2 / 2h^2) + exp(-(u + c)^2 / 2h^2), in place
+            # folded Gaussian kernel exp(-(u - c)^2 / 2h^2) + exp(-(u + c)^2 / 2h^2): in place, by its
+            # power series on the nodes far below every width
             scale = np.sqrt(0.5) / widths
             shift = centres * scale
-            kernel = np.multiply.outer(u, scale)
-            mirror = kernel + shift
-            kernel -= shift
-            for z in (kernel, mirror):
+            kernel = np.empty((u.size, widths.size))
+            near_zero = int(np.searchsorted(u, _SERIES_REACH / float(np.max(scale)), side="right"))
+            kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
+            rest = kernel[near_zero:]
+            np.multiply.outer(u[near_zero:], scale, out=rest)
+            mirror = rest + shift
+            rest -= shift
+            for z in (rest, mirror):
                 np.square(z, out=z)
                 np.minimum(z, _EXPONENT_CAP, out=z)
                 np.negative(z, out=z)
                 np.exp(z, out=z)
-            kernel += mirror
+            rest += mirror
             nodes.append(u)
             weights.append(base * (kernel @ (mass / (base @ kernel))))
         if not nodes:  # full contact: no area out of contact
@@ -524,6 +533,50 @@ class SeparationGrid:
         centres, widths = _mean_preserving_folded_normals(mean_gaps, widths)
         return SeparationDistribution(delta_weight=float(areas[-1]), weights=weights,
                                       centres=centres, widths=widths)
+
+
+def _series_matrix(order: int) -> np.ndarray:
+    """``C[n, l] = (-1)^(n-l) / ((n-l)! (2l)!)`` for ``l <= n``: ``beta_n = sum_l C[n, l] (4 b^2)^l``."""
+    matrix = np.zeros((order + 1, order + 1))
+    for n in range(order + 1):
+        for l in range(n + 1):
+            matrix[n, l] = (-1.0) ** (n - l) / (math.factorial(n - l) * math.factorial(2 * l))
+    return matrix
+
+
+_SERIES_MATRIX = _series_matrix(_SERIES_ORDER)
+
+
+def _folded_kernel_near_zero(u, scale, shift):
+    """``exp(-(a - b)^2) + exp(-(a + b)^2)`` with ``a = u scale``, ``b = shift``, for ``a <= 0.01``, ``b < 6``.
+
+    ``= 2 exp(-b^2) exp(-a^2) cosh(2ab) = 2 exp(-b^2) sum_n beta_n(b) a^(2n)`` with
+    ``beta_n = sum_{l <= n} (-1)^(n-l) (4 b^2)^l / ((n-l)! (2l)!)`` (the Cauchy product of the
+    series of ``exp(-a^2)`` and ``cosh(2ab)``), evaluated by Horner's rule in ``a^2`` to order 5:
+    with ``a^2 <= 1e-4`` and ``4 b^2 a^2 <= 0.013`` the omitted terms are below 1e-19 of the sum,
+    so the value equals the two exponentials to rounding, at a tenth of their cost.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Gaps in m (the quadrature nodes near zero), 1-D.
+    scale, shift : numpy.ndarray
+        ``1 / (sqrt(2) h_k)`` in 1/m and ``c_k / (sqrt(2) h_k)`` (dimensionless) per Gaussian.
+
+    Returns
+    -------
+    numpy.ndarray
+        The kernel, shape ``(u.size, scale.size)`` (dimensionless).
+    """
+    beta = _SERIES_MATRIX @ np.vander(4.0 * shift**2, _SERIES_ORDER + 1, increasing=True).T
+    x = np.multiply.outer(u * u, scale * scale)
+    series = x * beta[-1]
+    for coefficient in beta[-2:0:-1]:
+        series += coefficient
+        series *= x
+    series += 1.0
+    series *= 2.0 * np.exp(-shift**2)
+    return series
 
 
 def _folded_normal_mean(centre, width):

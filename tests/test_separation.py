@@ -201,6 +201,30 @@ def test_separation_rows_of_a_subset_equal_those_of_all_rows(pressure):
                                                            rel=1e-14)
 
 
+def test_kernel_series_near_zero_equals_the_exponentials():
+    # the P_u kernel's power series on the nodes far below every width (a = u / sqrt(2) h <= 0.01,
+    # b = c / sqrt(2) h < 8 / sqrt(2)) against exp(-(a - b)^2) + exp(-(a + b)^2) written out here
+    from persson.separation import _folded_kernel_near_zero
+    widths = np.array([1e-9, 3e-8, 1e-6, 1e-6, 2e-6])
+    ratios = np.array([0.0, 0.3, 1.0, 4.0, 7.99])  # c / h
+    scale = 1 / (np.sqrt(2) * widths)
+    u = np.concatenate(([0.0], np.geomspace(1e-8, 1.0, 40))) * 0.01 / scale.max()
+    a, b = np.multiply.outer(u, scale), ratios / np.sqrt(2)
+    expected = np.exp(-(a - b) ** 2) + np.exp(-(a + b) ** 2)
+    np.testing.assert_allclose(_folded_kernel_near_zero(u, scale, b), expected, rtol=2e-15, atol=0)
+
+
+@pytest.mark.parametrize("pressure", [1e-2, 1e2, 15.5e3, 1e6])
+def test_quadrature_with_the_series_equals_the_plain_kernel(pressure, monkeypatch):
+    from persson import separation
+    d = MeanField(FINGERPRINT, LAYERED).solve(pressure).separation_distribution
+    nodes, weights = d.quadrature()
+    monkeypatch.setattr(separation, "_SERIES_REACH", 0.0)  # every node by the exponentials
+    plain_nodes, plain_weights = d.quadrature()
+    np.testing.assert_array_equal(nodes, plain_nodes)
+    np.testing.assert_allclose(weights, plain_weights, rtol=1e-14, atol=0)
+
+
 def test_quadrature_integrates_smooth_functions():
     d = MeanField(SMOOTH, HALF_SPACE).solve(15.5e3).separation_distribution
     nodes, weights = d.quadrature()
