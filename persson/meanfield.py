@@ -64,6 +64,7 @@ _ROOT_RTOL = 1e-12  # relative tolerance of the self-consistent effective pressu
 _CLEAR_SIGN = 0.05  # a residual estimated from a sweep's table has a sure sign beyond 5 % of the attraction
 _MONOTONE_SLACK = 1e-9  # relative slack of the bounds of monotone_scan
 _RESOLVED_ATTRACTION = 1e-6  # <sigma_adh>(p0) / p0 above which r(p0) > 0 is taken from the table
+_INTERPOLATION_SAMPLES = 8  # most recent samples of each inverse-interpolation guess of refine_root
 
 SWEEP_COLUMNS = ("pressure_pa", "effective_pressure_pa", "mean_adhesive_stress_pa", "area_fraction",
                  "elastic_area_fraction", "plastic_area_fraction", "mean_separation_m", "branch_count")
@@ -151,7 +152,8 @@ def find_roots(residual, points, values, args: tuple = (), max_iterations: int =
     Used for the self-consistency ``p_eff = p0 + <sigma_adh>(p_eff)`` (docs/theory.md §3.2), whose
     residual is > 0 at ``p0`` and <= 0 at ``p0 + sup sigma``.  Every sign change between
     consecutive scan points is refined with :func:`refine_root` (relative tolerance 1e-12), which
-    starts from the scan values around the bracket, and exact zeros are kept; two roots between
+    starts from the scan values around the bracket (three scan points each side), and exact zeros
+    are kept; two roots between
     the same pair of scan points are not resolved.
     Where the residual is still > 0 at the last point, the range is doubled (at most 8 times,
     never beyond ``ceiling``).
@@ -197,7 +199,7 @@ def find_roots(residual, points, values, args: tuple = (), max_iterations: int =
     if values[0] == 0:
         roots.append(Root(float(points[0]), bool(values[1] < 0)))
     for k in np.flatnonzero(values[:-1] * values[1:] < 0):
-        nearby = slice(max(k - 1, 0), min(k + 3, points.size))  # the bracket and one scan point each side
+        nearby = slice(max(k - 3, 0), min(k + 5, points.size))  # the bracket and three scan points each side
         root = refine_root(lambda p: residual(p, *args), points[nearby], values[nearby],
                            k - nearby.start, max_iterations)
         roots.append(Root(root, bool(values[k] > 0)))
@@ -209,8 +211,11 @@ def refine_root(function, points, values, bracket: int, max_iterations: int = 10
     """The root of ``function`` between ``points[bracket]`` and ``points[bracket + 1]``.
 
     Safeguarded inverse interpolation: each guess is the zero of the polynomial ``p(f)`` through
-    the (at most four) most recent samples on which ``f`` is monotone, the first guess using the
+    the (at most eight) most recent samples on which ``f`` is monotone, the first guess using the
     scan samples ``(points, values)`` around the bracket (whose values are not re-evaluated).
+    Eight rather than four: the mean field's residual is smooth on the scale of several scan
+    steps, so the first guess from the scan is closer and a sweep's refinement often converges
+    after two evaluations instead of three.
     A guess outside the current bracket is replaced by the regula-falsi point, and any step longer
     than half the step before the last by the bracket's midpoint (Brent's safeguard), so the
     bracket keeps shrinking.
@@ -247,7 +252,7 @@ def refine_root(function, points, values, bracket: int, max_iterations: int = 10
     last = None
     steps = [high - low, high - low]  # |x_i - x_i-1| of the evaluations, seeded with the bracket width
     for evaluation in range(max_iterations + 1):
-        guess = _inverse_interpolation(samples[-4:])
+        guess = _inverse_interpolation(samples[-_INTERPOLATION_SAMPLES:])
         if guess is not None and last is not None and abs(guess - last) <= rtol * abs(last):
             return last
         if guess is None or not low < guess < high:

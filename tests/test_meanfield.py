@@ -241,8 +241,8 @@ def test_refine_root_converges_to_the_known_root(function, root):
 
     assert refine_root(counted, points, values, k) == pytest.approx(root, rel=2e-12)
     assert all(points[k] < p < points[k + 1] for p in calls) and len(calls) <= 100
-    if root == 2.0 ** (1 / 3):
-        assert len(calls) <= 5  # inverse interpolation from the scan values: superlinear
+    if root in (2.0 ** (1 / 3), np.log(10.0)):  # smooth on the scale of the scan
+        assert len(calls) <= 3  # inverse interpolation through eight scan values: superlinear from the start
 
 
 def _counting(function):
