@@ -410,3 +410,32 @@ def test_bad_input_names_the_parameter(mean_field):
         mean_field.frequency_sweep(P0, [-1.0], law)
     with pytest.raises(ValueError, match="pressure"):
         MeanField(SMOOTH, HALF_SPACE, hardness=1e4, q_points=32).solve(2e4)
+
+
+@pytest.mark.parametrize("voltage", [0.0, 100.0])
+def test_fast_paths_equal_the_plain_paths(voltage, monkeypatch):
+    # The mean field's speed-ups against the plain computation they replace, end to end: one
+    # correction table in G / p^2 (plain: a table per pressure), the P_u kernel's power series near
+    # u = 0 (plain: two exponentials per node and Gaussian) and eight-sample inverse interpolation
+    # (plain: four); solve and sweep from small contact (A = 1.4e-5 at 1e2 Pa and 0 V, 6.5e-4 at
+    # 100 V) through A ~ 0.8 (1e7 Pa) to full contact (1e8 Pa), without and with electroadhesion.
+    from persson import contact, meanfield, separation
+    law = Electroadhesion(voltage, h0=H0, mode="ac")
+    pressures = np.geomspace(1e2, 1e8, 7)
+
+    def results():
+        mf = MeanField(SMOOTH, HALF_SPACE, q_points=200)
+        solves = [mf.solve(p, law) for p in (pressures[0], P0, pressures[-1])]
+        return mf, solves, mf.sweep(pressures, law)
+
+    fast_field, fast_solves, fast_sweep = results()
+    monkeypatch.setattr(contact.ElasticCorrection, "build", classmethod(lambda cls, *args: None))
+    monkeypatch.setattr(separation, "_SERIES_REACH", 0.0)
+    monkeypatch.setattr(meanfield, "_INTERPOLATION_SAMPLES", 4)
+    plain_field, plain_solves, plain_sweep = results()
+    assert fast_field._elastic_correction is not None and plain_field._elastic_correction is None
+    assert fast_sweep.area_fraction.iloc[0] < 1e-3 and fast_sweep.area_fraction.iloc[-1] > 1 - 1e-9
+    for fast, plain in zip(fast_solves, plain_solves):
+        for name in ("effective_pressure", "mean_adhesive_stress", "area_fraction", "mean_separation"):
+            assert getattr(fast, name) == pytest.approx(getattr(plain, name), rel=1e-10, abs=0)
+    pd.testing.assert_frame_equal(fast_sweep, plain_sweep, check_exact=False, rtol=1e-10, atol=0)
