@@ -137,7 +137,7 @@ class _InverseTableCorrection(ABC):
 
 @dataclass(frozen=True, eq=False)
 class InverseTable:
-    """``G~(G)`` of an :class:`_InverseTableCorrection`, tabulated (Pa^2 to Pa^2).
+    """``G~(G)`` of a :class:`DifferentialCorrection` or :class:`GlobalCorrection`, tabulated (Pa^2 to Pa^2).
 
     Attributes
     ----------

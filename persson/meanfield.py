@@ -153,8 +153,7 @@ def find_roots(residual, points, values, args: tuple = (), max_iterations: int =
     residual is > 0 at ``p0`` and <= 0 at ``p0 + sup sigma``.  Every sign change between
     consecutive scan points is refined with :func:`refine_root` (relative tolerance 1e-12), which
     starts from the scan values around the bracket (three scan points each side), and exact zeros
-    are kept; two roots between
-    the same pair of scan points are not resolved.
+    are kept; two roots between the same pair of scan points are not resolved.
     Where the residual is still > 0 at the last point, the range is doubled (at most 8 times,
     never beyond ``ceiling``).
 

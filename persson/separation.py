@@ -22,8 +22,8 @@ Theory: docs/theory.md §2.1-2.2:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -42,9 +42,9 @@ _BLOCK_LOG_DROP = 1e-5
 _WIDTH_REACH = 12.0
 _EXPONENT_CAP = 700.0  # z^2 in exp(-z^2) of the P_u quadrature capped: terms < 1e-304 do not count, and exp is slow where it underflows
 _NARROW_RATIO = 8.0  # u1 / h above which a Gaussian is integrated by Gauss-Hermite
-_HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)
+_HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
 _SERIES_REACH = 0.01  # u / (sqrt(2) h) up to which the P_u kernel is summed as a power series
-_SERIES_ORDER = 5  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
+_SERIES_ORDER = 5  # its order in (u / sqrt(2) h)^2: omitted terms < 1e-19 (see _folded_kernel_near_zero)
 
 
 def _gauss_legendre_tail(x: np.ndarray, integrand) -> np.ndarray:
@@ -554,7 +554,7 @@ def _folded_kernel_near_zero(u, scale, shift):
     ``beta_n = sum_{l <= n} (-1)^(n-l) (4 b^2)^l / ((n-l)! (2l)!)`` (the Cauchy product of the
     series of ``exp(-a^2)`` and ``cosh(2ab)``), evaluated by Horner's rule in ``a^2`` to order 5:
     with ``a^2 <= 1e-4`` and ``4 b^2 a^2 <= 0.013`` the omitted terms are below 1e-19 of the sum,
-    so the value equals the two exponentials to rounding, at a tenth of their cost.
+    so the value equals the two exponentials to rounding without evaluating them.
 
     Parameters
     ----------
