@@ -22,8 +22,10 @@ Theory: docs/theory.md §2.1-2.2:
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
+
 import numpy as np
 from scipy.special import erf, erfc, exp1
 
@@ -41,6 +43,8 @@ _WIDTH_REACH = 12.0
 _EXPONENT_CAP = 700.0  # z^2 in exp(-z^2) of the P_u quadrature capped: terms < 1e-304 do not count, and exp is slow where it underflows
 _NARROW_RATIO = 8.0  # u1 / h above which a Gaussian is integrated by Gauss-Hermite
 _HERMITE_NODES = np.polynomial.hermite.hermgauss(_GAUSS_ORDER)  # Gaussians are integrated out to centre + 12 widths (weight < 1e-32 beyond)
+_SERIES_REACH = 0.01  # u / (sqrt(2) h) up to which the P_u kernel is summed as a power series
+_SERIES_ORDER = 5  # its order in (u / sqrt(2) h)^2: omitted terms < 1e-19 (see _folded_kernel_near_zero)
 
 
 def _gauss_legendre_tail(x: np.ndarray, integrand) -> np.ndarray:
@@ -76,8 +80,7 @@ def _table_lookup(position, table):
     done in place on ``position`` (a float array, overwritten).
     """
     values, slopes = table
-    np.minimum(position, values.size - 1.0, out=position)
-    np.maximum(position, 0.0, out=position)
+    np.clip(position, 0.0, values.size - 1.0, out=position)
     index = position.astype(np.intp)
     position -= index
     position *= slopes.take(index)
@@ -144,13 +147,14 @@ class SeparationKernel:
         ``ln x`` they came from (recomputed from ``position`` below the table when not given)."""
         position = np.asarray(position, dtype=float)
         shape, position = position.shape, position.reshape(-1)
-        below = position < 0.0
-        if np.any(below):
+        below = None
+        if position.size and position.min() < 0.0:  # rare: x < 1e-14
+            below = position < 0.0
             log_x = (position / self._inverse_step + self._log_x[0] if log_x is None
                      else np.broadcast_to(log_x, shape).reshape(-1))
             small = -self.gamma * log_x + self.small_x_constant
         value = np.exp(_table_lookup(position, self._values))
-        if np.any(below):
+        if below is not None:
             value = np.where(below, small, value)
         return value.reshape(shape)[()]
 
@@ -280,18 +284,23 @@ class SeparationDistribution:
             base = u * (log_u[1] - log_u[0])
             base[0] = 0.5 * base[0] + lo  # first half-interval plus [0, lo] (density flat there)
             base[-1] *= 0.5
-            # folded Gaussian kernel exp(-(u - c)^2 / 2h^2) + exp(-(u + c)^2 / 2h^2), in place
+            # folded Gaussian kernel exp(-(u - c)^2 / 2h^2) + exp(-(u + c)^2 / 2h^2): in place, by its
+            # power series on the nodes far below every width
             scale = np.sqrt(0.5) / widths
             shift = centres * scale
-            kernel = np.multiply.outer(u, scale)
-            mirror = kernel + shift
-            kernel -= shift
-            for z in (kernel, mirror):
+            kernel = np.empty((u.size, widths.size))
+            near_zero = int(np.searchsorted(u, _SERIES_REACH / float(np.max(scale)), side="right"))
+            kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
+            rest = kernel[near_zero:]
+            np.multiply.outer(u[near_zero:], scale, out=rest)
+            mirror = rest + shift
+            rest -= shift
+            for z in (rest, mirror):
                 np.square(z, out=z)
                 np.minimum(z, _EXPONENT_CAP, out=z)
                 np.negative(z, out=z)
                 np.exp(z, out=z)
-            kernel += mirror
+            rest += mirror
             nodes.append(u)
             weights.append(base * (kernel @ (mass / (base @ kernel))))
         if not nodes:  # full contact: no area out of contact
@@ -307,7 +316,8 @@ class _SeparationTerms(NamedTuple):
     coefficient: np.ndarray  # quadrature weight in t (Pa) times m (m/Pa): metres per unit of I
     row_zero: np.ndarray     # mask of the terms of row 0
     offset: np.ndarray       # -ln t in units of the kernel table's spacing
-    row_starts: np.ndarray   # index of the first term of each row that has terms
+    row_first: np.ndarray    # index of the first term of each row (terms are grouped by row)
+    row_counts: np.ndarray   # number of terms of each row (0 for the last)
 
 
 @dataclass(frozen=True, eq=False)
@@ -370,9 +380,10 @@ class SeparationGrid:
         rows = np.concatenate((node_rows, mid_rows))
         order = np.argsort(rows, kind="stable")  # grouped by row, for numpy.add.reduceat
         rows, log_t, coefficient = rows[order], log_t[order], coefficient[order]
+        counts = np.bincount(rows, minlength=n)
         terms = _SeparationTerms(rows=rows, log_t=log_t, coefficient=coefficient, row_zero=rows == 0,
                                  offset=-self.kernel._inverse_step * log_t,
-                                 row_starts=np.flatnonzero(np.diff(rows, prepend=-1)))
+                                 row_first=np.cumsum(counts) - counts, row_counts=counts)
         object.__setattr__(self, "_terms", terms)
         object.__setattr__(self, "_first_t", np.diagonal(t[:, 1:]).copy())  # t(q_k+1) of row k
 
@@ -404,25 +415,44 @@ class SeparationGrid:
                    kernel=SeparationKernel(gamma))
 
     def _rows(self, rows, pressures):
-        """``u`` of the sub-problems ``rows`` (all rows, or row 0 alone) at ``pressures`` (m)."""
+        """``u`` of the sub-problems ``rows`` (increasing row indices) at ``pressures`` (m, one per row).
+
+        A sub-problem's terms are contiguous, so a subset of rows is gathered by index ranges;
+        each row sums exactly the terms it sums in the whole set (the same values in the same order).
+        """
         pressures = np.asarray(pressures, dtype=float)
         terms = self._terms
         # the kernel's table position of ln x = ln(p / 2) - ln t, term by term
         start = self.kernel.position(np.log(0.5 * pressures))
-        if rows.size == 1:
+        counts = terms.row_counts[rows]
+        if rows.size == 1 and rows[0] == 0:
             select = terms.row_zero
             values = self.kernel.of_position(start[0] + terms.offset[select])
             result = np.array([np.dot(terms.coefficient[select], values)])
-        else:
-            values = self.kernel.of_position(start.take(terms.rows) + terms.offset)
+        elif rows.size == self.q.size:  # every row: no gather
+            values = self.kernel.of_position(start.repeat(counts) + terms.offset)
             values *= terms.coefficient
-            result = np.zeros(rows.size)
-            result[terms.rows[terms.row_starts]] = np.add.reduceat(values, terms.row_starts)
+            result = self._row_sums(values, counts)
+        else:
+            first = terms.row_first[rows]
+            select = np.arange(int(np.sum(counts))) + (first - (np.cumsum(counts) - counts)).repeat(counts)
+            values = self.kernel.of_position(start.repeat(counts) + terms.offset.take(select))
+            values *= terms.coefficient.take(select)
+            result = self._row_sums(values, counts)
         has_interval = rows < self.q.size - 1
         k = rows[has_interval]
         result[has_interval] += self.midpoint_weight[k] * self.kernel.head_integral(pressures[has_interval],
                                                                                     self._first_t[k])
         return np.sqrt(np.pi) * result
+
+    @staticmethod
+    def _row_sums(values, counts):
+        """Sums of the consecutive runs of ``counts[i]`` terms of ``values`` (0 for an empty run)."""
+        result = np.zeros(counts.size)
+        filled = counts > 0
+        if np.any(filled):
+            result[filled] = np.add.reduceat(values, (np.cumsum(counts) - counts)[filled])
+        return result
 
     def mean_separation(self, pressure: float) -> float:
         """Mean interfacial separation ``u(p)`` in m for the whole spectrum (docs/theory.md §2.1).
@@ -485,21 +515,68 @@ class SeparationGrid:
         """
         require_positive("pressure", pressure, "Pa")
         areas = np.asarray(areas, dtype=float)
-        in_contact = areas > 0
-        sub_pressures = pressure / np.where(in_contact, areas, 1.0)
-        separations = np.where(in_contact, self.subproblem_separations(sub_pressures), 0.0)
-        separations[-1] = 0.0
         ends = _block_ends(areas)
         starts = np.concatenate(([0], ends[:-1]))
-        moment = separations * areas
         weights = areas[starts] - areas[ends]
         keep = weights > 0
         starts, ends, weights = starts[keep], ends[keep], weights[keep]
+        # only the sub-problems at block ends enter (merged blocks skip the rows inside them)
+        needed = np.union1d(starts, ends)
+        in_contact = areas[needed] > 0
+        sub_pressures = pressure / np.where(in_contact, areas[needed], 1.0)
+        separations = np.zeros(areas.size)
+        separations[needed] = np.where(in_contact, self._rows(needed, sub_pressures), 0.0)
+        separations[-1] = 0.0
+        moment = separations * areas
         mean_gaps = np.maximum(moment[starts] - moment[ends], 0.0) / weights
         widths = np.sqrt(0.5 * (self.roughness_variance[starts] + self.roughness_variance[ends]))
         centres, widths = _mean_preserving_folded_normals(mean_gaps, widths)
         return SeparationDistribution(delta_weight=float(areas[-1]), weights=weights,
                                       centres=centres, widths=widths)
+
+
+def _series_matrix(order: int) -> np.ndarray:
+    """``C[n, l] = (-1)^(n-l) / ((n-l)! (2l)!)`` for ``l <= n``: ``beta_n = sum_l C[n, l] (4 b^2)^l``."""
+    matrix = np.zeros((order + 1, order + 1))
+    for n in range(order + 1):
+        for l in range(n + 1):
+            matrix[n, l] = (-1.0) ** (n - l) / (math.factorial(n - l) * math.factorial(2 * l))
+    return matrix
+
+
+_SERIES_MATRIX = _series_matrix(_SERIES_ORDER)
+
+
+def _folded_kernel_near_zero(u, scale, shift):
+    """``exp(-(a - b)^2) + exp(-(a + b)^2)`` with ``a = u scale``, ``b = shift``, for ``a <= 0.01``, ``b < 6``.
+
+    ``= 2 exp(-b^2) exp(-a^2) cosh(2ab) = 2 exp(-b^2) sum_n beta_n(b) a^(2n)`` with
+    ``beta_n = sum_{l <= n} (-1)^(n-l) (4 b^2)^l / ((n-l)! (2l)!)`` (the Cauchy product of the
+    series of ``exp(-a^2)`` and ``cosh(2ab)``), evaluated by Horner's rule in ``a^2`` to order 5:
+    with ``a^2 <= 1e-4`` and ``4 b^2 a^2 <= 0.013`` the omitted terms are below 1e-19 of the sum,
+    so the value equals the two exponentials to rounding without evaluating them.
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Gaps in m (the quadrature nodes near zero), 1-D.
+    scale, shift : numpy.ndarray
+        ``1 / (sqrt(2) h_k)`` in 1/m and ``c_k / (sqrt(2) h_k)`` (dimensionless) per Gaussian.
+
+    Returns
+    -------
+    numpy.ndarray
+        The kernel, shape ``(u.size, scale.size)`` (dimensionless).
+    """
+    beta = _SERIES_MATRIX @ np.vander(4.0 * shift**2, _SERIES_ORDER + 1, increasing=True).T
+    x = np.multiply.outer(u * u, scale * scale)
+    series = x * beta[-1]
+    for coefficient in beta[-2:0:-1]:
+        series += coefficient
+        series *= x
+    series += 1.0
+    series *= 2.0 * np.exp(-shift**2)
+    return series
 
 
 def _folded_normal_mean(centre, width):
