@@ -12,19 +12,26 @@ prints both and their ratio, and exits with status 1 if the ratio exceeds ``--ma
 The ``|q|`` array is built once, outside the timing; its ``q = 0`` entry (fixed by displacement
 control in the BEM) is replaced by the smallest nonzero ``|q|``, because ``M_zz(0)`` is undefined.
 
-Run: ``.venv/bin/python benchmarks/bench_kernel.py [--grid 2048] [--repeats 3]``.
+Run (from the repository root): ``python -m benchmarks.bench_kernel [--grid 2048] [--repeats 3]
+[--json FILE]``; ``--json`` writes the numbers as a record (``benchmarks/records.py``; the committed
+one is ``benchmarks/results/kernel.json``).
 """
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
 
-from persson.validation import as_rng
-from persson.solids import HalfSpace, Layer, LayeredSolid
+if __package__ in (None, ""):  # run as a script (python benchmarks/bench_kernel.py): use the checkout
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.records import command_line, write_record  # noqa: E402
+from persson.validation import as_rng  # noqa: E402
+from persson.solids import HalfSpace, Layer, LayeredSolid  # noqa: E402
 
 DOMAIN_SIZE = 5e-3
 """Side of the periodic domain in m (a 5 mm patch of fingertip)."""
@@ -67,6 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--grid", type=int, default=2048, help="grid points per side (default 2048)")
     parser.add_argument("--repeats", type=int, default=3, help="repeats, best time kept (default 3)")
     parser.add_argument("--max-ratio", type=float, default=20.0, help="allowed kernel/FFT-pair ratio")
+    parser.add_argument("--json", help="write the numbers to this JSON file (a benchmarks.records record)")
     args = parser.parse_args(argv)
 
     q = wavevector_modulus(args.grid, DOMAIN_SIZE)
@@ -78,6 +86,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"M_zz (4 layers on a half-space): {kernel_time * 1e3:.1f} ms (best of {args.repeats})")
     print(f"rfft2 + irfft2 pair:            {fft_time * 1e3:.1f} ms (best of {args.repeats})")
     print(f"ratio {ratio:.2f} (limit {args.max_ratio:g}): {'PASS' if ratio <= args.max_ratio else 'FAIL'}")
+    if args.json:
+        write_record(args.json, "kernel", command_line("benchmarks.bench_kernel", argv), {
+            "grid": args.grid, "repeats": args.repeats, "layers": len(SKIN.layers),
+            "distinct_q": int(np.unique(q).size), "kernel_seconds": kernel_time,
+            "fft_pair_seconds": fft_time, "ratio": ratio, "max_ratio": args.max_ratio})
     return 0 if ratio <= args.max_ratio else 1
 
 

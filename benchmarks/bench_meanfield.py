@@ -1,6 +1,9 @@
 """Timings and headline numbers of the Persson mean field (persson.meanfield); not a test.
 
-Run:  python -m benchmarks.bench_meanfield        (from the repository root, git on the PATH)
+Run:  python -m benchmarks.bench_meanfield [--json FILE]   (from the repository root, git on the PATH)
+
+``--json`` writes the printed numbers as a record (``benchmarks/records.py``; the committed one is
+``benchmarks/results/meanfield.json``).
 
 Targets (issue 16, item 3): a 100-pressure sweep at 100 V in <= 1 s and one solve with
 electroadhesion in <= 50 ms on the 2-core machine, results unchanged to 1e-10.  The benchmark
@@ -13,6 +16,7 @@ fingerprint and calibrated spectra with the layered skin and with the stratum-co
 """
 from __future__ import annotations
 
+import argparse
 import importlib
 import os
 import subprocess
@@ -23,8 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
-import persson
-from persson import presets
+if __package__ in (None, ""):  # run as a script (python benchmarks/bench_meanfield.py): use the checkout
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import persson  # noqa: E402
+from benchmarks.records import command_line, write_record  # noqa: E402
+from persson import presets  # noqa: E402
 
 REFERENCE_COMMIT = "fb3aeb44f42497d2c5e7c14ffd57e3893c94b7fd"
 """The mean field before the third speed-up (issue 16, item 3): the code this benchmark calls "old".
@@ -75,33 +83,43 @@ def _relative_difference(old, new) -> float:
     return float(np.max(np.abs(new - old) / np.maximum(np.abs(old), 1e-300)))
 
 
-def headline() -> None:
+def headline() -> list[dict]:
+    """A_on/A_off at 100 V for the two spectra on the two solids: printed, and returned as rows."""
     p0 = presets.NOMINAL_PRESSURE
     law = presets.finger_electroadhesion(100.0, mode="ac")
     spectra = {"fingerprint": presets.fingerprint_psd(), "calibrated": presets.calibrated_psd()}
     solids = {"layered skin": presets.finger_skin(), "SC half-space": presets.stratum_corneum_halfspace()}
     print("A_on/A_off at 100 V, h0 = 0.2 um, p0 = 15.5 kPa, ac mode (default: yang-persson, gamma 0.45)")
+    rows = []
     for spectrum_name, psd in spectra.items():
         for solid_name, solid in solids.items():
             mf = persson.MeanField(psd, solid)
             off, on = mf.solve(p0), mf.solve(p0, law)
+            rows.append({"spectrum": spectrum_name, "solid": solid_name, "voltage_v": 100.0, "pressure_pa": p0,
+                         "area_fraction_off": off.area_fraction, "area_fraction_on": on.area_fraction,
+                         "effective_pressure_pa": on.effective_pressure,
+                         "mean_separation_off_m": off.mean_separation, "branches": len(on.branches)})
             print(f"  {spectrum_name:11s} {solid_name:13s}  A_off = {off.area_fraction:.4e}  "
                   f"A_on = {on.area_fraction:.4e}  ratio = {on.area_fraction / off.area_fraction:.4f}  "
                   f"p_eff = {on.effective_pressure:.1f} Pa  u_off = {off.mean_separation:.3e} m  "
                   f"branches = {len(on.branches)}")
+    return rows
 
 
-def old_and_new(reference, repeats: int = 3) -> None:
+def old_and_new(reference, repeats: int = 3) -> dict:
     """Old and new timed alternately ``repeats`` times on the same inputs; the fastest of each kept.
 
     The machine is shared: the CPU time of this process is printed next to the wall time, with
-    the load average, and the ratios old/new are the figures to compare across runs.
+    the load average, and the ratios old/new are the figures to compare across runs.  Returns
+    the printed numbers.
     """
     p0 = presets.NOMINAL_PRESSURE
     pressures = np.geomspace(1e2, 1e6, 100)
+    load_start = os.getloadavg()
+    defaults = persson.MeanField(presets.calibrated_psd(), presets.finger_skin())
     print(f"\nold ({REFERENCE_COMMIT[:7]}) and new, calibrated spectrum on the layered skin, 100 V ac, "
-          f"default MeanField (400 q nodes, scan step 0.15); fastest of {repeats}, load average at start "
-          + " ".join(f"{x:.2f}" for x in os.getloadavg()))
+          f"default MeanField ({defaults.q_points} q nodes, scan step {defaults.scan_step:g}); fastest of "
+          f"{repeats}, load average at start " + " ".join(f"{x:.2f}" for x in load_start))
     setups = {}
     for label, package in (("old", reference), ("new", persson)):
         mf = package.MeanField(package.presets.calibrated_psd(), package.presets.finger_skin())
@@ -122,25 +140,43 @@ def old_and_new(reference, repeats: int = 3) -> None:
         print(f"  {label}: solve at 100 V {solve_wall * 1e3:7.1f} ms wall, {solve_cpu * 1e3:7.1f} ms CPU "
               f"({solve_states} states); sweep of 100 pressures at 100 V {sweep_wall:6.2f} s wall, "
               f"{sweep_cpu:6.2f} s CPU ({sweep_states} states)")
+    timings = {label: {"solve_wall_s": best[label]["solve"][0], "solve_cpu_s": best[label]["solve"][1],
+                       "solve_states": results[label][0], "sweep_wall_s": best[label]["sweep"][0],
+                       "sweep_cpu_s": best[label]["sweep"][1], "sweep_states": results[label][1]}
+               for label in results}
     old, new = best["old"], best["new"]
+    load_end = os.getloadavg()
     print(f"  old/new: solve x{old['solve'][0] / new['solve'][0]:.2f} wall, x{old['solve'][1] / new['solve'][1]:.2f} "
           f"CPU; sweep x{old['sweep'][0] / new['sweep'][0]:.2f} wall, x{old['sweep'][1] / new['sweep'][1]:.2f} CPU; "
-          "load average at end " + " ".join(f"{x:.2f}" for x in os.getloadavg()))
+          "load average at end " + " ".join(f"{x:.2f}" for x in load_end))
     old, new = results["old"], results["new"]
     columns = [c for c in old[3].columns if c != "branch_count"]
     solve_difference = max(_relative_difference(getattr(old[2], name), getattr(new[2], name))
                            for name in ("effective_pressure", "mean_adhesive_stress", "area_fraction",
                                         "mean_separation"))
+    sweep_difference = _relative_difference(old[3][columns], new[3][columns])
+    branch_counts_equal = bool((old[3]["branch_count"] == new[3]["branch_count"]).all())
     print(f"  largest relative difference new/old: solve {solve_difference:.1e}, "
-          f"sweep {_relative_difference(old[3][columns], new[3][columns]):.1e}, "
-          f"branch counts equal: {bool((old[3]['branch_count'] == new[3]['branch_count']).all())}")
+          f"sweep {sweep_difference:.1e}, branch counts equal: {branch_counts_equal}")
+    return {"reference_commit": REFERENCE_COMMIT, "repeats": repeats, "voltage_v": 100.0,
+            "q_points": defaults.q_points, "scan_step": defaults.scan_step, "sweep_pressures": len(pressures),
+            "load_average_start": list(load_start), "load_average_end": list(load_end), **timings,
+            "solve_difference": solve_difference, "sweep_difference": sweep_difference,
+            "branch_counts_equal": branch_counts_equal}
 
 
-def main() -> None:
-    headline()
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", help="write the numbers to this JSON file (a benchmarks.records record)")
+    args = parser.parse_args(argv)
+    rows = headline()
     with tempfile.TemporaryDirectory() as directory:
-        old_and_new(_reference_package(Path(directory)))
+        timing = old_and_new(_reference_package(Path(directory)))
+    if args.json:
+        write_record(args.json, "meanfield", command_line("benchmarks.bench_meanfield", argv),
+                     {"headline": rows, "old_and_new": timing})
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -31,6 +31,10 @@ loaded machine stay comparable.  8192 x 8192 is optional (about 10 GiB; run it a
     python benchmarks/bench_rmd.py --sizes 256 512 1024 2048 4096 --cg-max 1024 --lj-max 2048 --double-max 2048
     python benchmarks/bench_rmd.py --sizes 8192 --cg-max 0 --lj-max 0 --double-max 0 --tamaas-max 0
 
+``--json FILE`` writes the rows as a record (``benchmarks/records.py``, with the settings of the run);
+the committed ones are ``benchmarks/results/rmd.json`` (256-1024), ``rmd_large.json`` (2048 and
+4096) and ``rmd_8192.json``.
+
 ``OPENBLAS_NUM_THREADS=1`` is set before numpy is imported; the FFTs use all cores (workers=-1).
 The children also run with ``MALLOC_MMAP_THRESHOLD_`` and ``MALLOC_TRIM_THRESHOLD_`` at 1 GiB:
 glibc otherwise serves every array above 32 MiB (from 2048 x 2048 on) with fresh ``mmap`` pages,
@@ -51,9 +55,15 @@ import resource  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 from scipy import fft  # noqa: E402
+
+if __package__ in (None, ""):  # run as a script (python benchmarks/bench_rmd.py): use the checkout
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.records import command_line, write_record  # noqa: E402
 
 CELL = 1e-3  # m
 MALLOC_SETTINGS = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
@@ -238,7 +248,7 @@ def main(argv=None) -> int:
                         help=f"grid sizes N (N x N nodes); optional larger ones: {OPTIONAL_SIZES}")
     parser.add_argument("--cg-max", type=int, default=1024, help="largest N also solved with Polonsky-Keer CG")
     parser.add_argument("--lj-max", type=int, default=2048, help="largest N also solved with the LJ wall")
-    parser.add_argument("--json", help="write the rows to this JSON file")
+    parser.add_argument("--json", help="write the rows to this JSON file (a benchmarks.records record)")
     parser.add_argument("--default-malloc", action="store_true", help="run the children without MALLOC_SETTINGS")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--with-cg", action="store_true", help=argparse.SUPPRESS)
@@ -276,8 +286,12 @@ def main(argv=None) -> int:
     print()
     print(format_table(rows))
     if args.json:
-        with open(args.json, "w") as handle:
-            json.dump(rows, handle, indent=2)
+        settings = {"sizes": args.sizes, "cg_max": args.cg_max, "lj_max": args.lj_max, "double_max": args.double_max,
+                    "tamaas_max": args.tamaas_max, "default_malloc": args.default_malloc,
+                    "pressure_ratio": PRESSURE_RATIO, "tolerance": TOLERANCE, "seed": SEED,
+                    "solve_repeats": SOLVE_REPEATS}
+        write_record(args.json, "rmd", command_line("benchmarks.bench_rmd", argv),
+                     {"settings": settings, "rows": rows})
     return 0
 
 
