@@ -207,6 +207,39 @@ def agreement_row(root: Path) -> Row:
                source.citation())
 
 
+def _law(voltage: float, mode: str) -> str:
+    return f"{_number(voltage, 3)} V" + ("" if mode == "none" else f" {mode}")
+
+
+def grid_convergence_row(root: Path) -> Row:
+    source = load_csv(root, "convergence_grids")
+    check = "BEM grid convergence on one continuous surface (figure `convergence`)"
+    if source is None:
+        return Row(check, _not_recorded(_make_command("convergence")), NO_SOURCE)
+    limits = load_csv(root, "convergence_limits")
+    table = source.table
+    grids = sorted(table["grid_nodes"].unique())
+    parts = []
+    for (voltage, mode), law in table.groupby(["voltage_v", "electroadhesion_mode"], sort=False):
+        coarse, fine = (law.loc[law["grid_nodes"] == n].iloc[0] for n in grids[-2:])
+        text = (f"{_law(voltage, mode)}: A/A0 {_signed_percent(fine.area_fraction / coarse.area_fraction - 1)}, "
+                f"mean separation {_signed_percent(fine.mean_separation_m / coarse.mean_separation_m - 1)}")
+        if limits is not None:
+            order = limits.table.query("voltage_v == @voltage and electroadhesion_mode == @mode "
+                                       "and quantity == 'area_fraction' and asymptotic")["observed_order"]
+            if len(order):
+                text += f" (A/A0 observed order {_number(float(order.iloc[0]))})"
+        parts.append(text)
+    citations = source.citation() + ("" if limits is None else ", " + limits.citation())
+    return Row(f"{check}, {_size(grids[0])} to {_size(grids[-1])}",
+               f"change from {_size(grids[-2])} to {_size(grids[-1])}: " + "; ".join(parts)
+               + ("" if bool(table["converged"].all()) else " (not all converged)"), citations)
+
+
+def _signed_percent(value: float) -> str:
+    return f"{'+' if value >= 0 else '−'}{_percent(abs(value))}"
+
+
 # ----------------------------------------------------------------------------------------------
 # rows from the benchmark records
 
@@ -324,6 +357,7 @@ ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
     coated_sphere_row,
     rmd_cg_row,
     agreement_row,
+    grid_convergence_row,
     kernel_row,
     meanfield_row,
     rmd_speed_row,

@@ -188,3 +188,22 @@ def test_records_round_trip_with_provenance(tmp_path):
         read_record(tmp_path / "bad.json")
     with pytest.raises(ValueError, match="benchmark must be"):
         make_record("", "x", {})
+
+
+def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empty_root):
+    grids = pd.DataFrame({"voltage_v": [0.0] * 3 + [100.0] * 3, "electroadhesion_mode": ["none"] * 3 + ["ac"] * 3,
+                          "grid_nodes": [32, 64, 128] * 2, "area_fraction": [0.3, 0.2, 0.19, 0.5, 0.4, 0.41],
+                          "mean_separation_m": [1e-6, 1e-6, 1.001e-6, 2e-6, 2e-6, 2e-6], "converged": [True] * 6})
+    write_data_csv(grids, empty_root / "figures/quick/data/convergence_grids.csv", {"mode": "quick", "git_commit": "1" * 40})
+    row = readme_table.grid_convergence_row(empty_root)
+    assert row.check.endswith("(figure `convergence`), 32² to 128²")
+    assert row.result == ("change from 64² to 128²: 0 V: A/A0 −5 %, mean separation +0.1 %; "
+                          "100 V ac: A/A0 +2.5 %, mean separation +0 %")
+    limits = pd.DataFrame({"voltage_v": [0.0, 100.0], "electroadhesion_mode": ["none", "ac"],
+                           "quantity": ["area_fraction"] * 2, "observed_order": [1.96, float("nan")],
+                           "asymptotic": [True, False]})
+    write_data_csv(limits, empty_root / "figures/quick/data/convergence_limits.csv", {"mode": "quick", "git_commit": "2" * 40})
+    row = readme_table.grid_convergence_row(empty_root)
+    assert "0 V: A/A0 −5 %, mean separation +0.1 % (A/A0 observed order 2);" in row.result
+    assert row.result.endswith("100 V ac: A/A0 +2.5 %, mean separation +0 %")
+    assert "commit 1111111" in row.source and "commit 2222222" in row.source
