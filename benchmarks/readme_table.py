@@ -17,6 +17,7 @@ Run (from the repository root)::
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,6 +66,8 @@ class Row:
 def _number(value: float, digits: int = 2) -> str:
     """``value`` to ``digits`` significant digits: plain from 1e-3 to 1e5 (``550``, ``0.061``), else ``5.9e-9``."""
     rounded = float(f"{value:.{digits}g}")
+    if not math.isfinite(rounded):
+        return str(rounded)
     if rounded == 0 or 1e-3 <= abs(rounded) < 1e5:
         return f"{rounded:.{max(digits, 1) + 6}g}"
     mantissa, exponent = f"{rounded:.{digits}g}".split("e")

@@ -207,3 +207,10 @@ def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empt
     assert "0 V: A/A0 −5 %, mean separation +0.1 % (A/A0 observed order 2);" in row.result
     assert row.result.endswith("100 V ac: A/A0 +2.5 %, mean separation +0 %")
     assert "commit 1111111" in row.source and "commit 2222222" in row.source
+
+
+@pytest.mark.parametrize("value, digits, text", [
+    (550.2, 2, "550"), (0.0612, 2, "0.061"), (1.0e-5, 2, "1e-5"), (5.94e-9, 2, "5.9e-9"), (1.25, 3, "1.25"),
+    (123456.0, 2, "1.2e5"), (0.0, 2, "0"), (float("nan"), 2, "nan"), (-0.0404, 2, "-0.04")])
+def test_number_formatting(value, digits, text):
+    assert readme_table._number(value, digits) == text
