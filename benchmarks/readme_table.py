@@ -331,6 +331,7 @@ def rmd_large_row(root: Path, name: str, check: str) -> Row:
     source, rows = _rmd_rows(root, name)
     if not rows:
         return Row(check, _not_recorded(RMD_COMMANDS[name]), NO_SOURCE)
+    check += ", " + " and ".join(_size(row["n"]) for row in rows)
     parts = []
     for row in rows:
         estimate = row.get("estimate_mib")
@@ -365,7 +366,7 @@ ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
     meanfield_row,
     rmd_speed_row,
     lambda root: rmd_large_row(root, "rmd_large", "RMD hard wall, larger grids (same surface family)"),
-    lambda root: rmd_large_row(root, "rmd_8192", "RMD hard wall at 8192² (same surface family, mixed precision)"),
+    lambda root: rmd_large_row(root, "rmd_8192", "RMD hard wall, largest grid (same surface family, mixed precision)"),
     precision_row,
 )
 

@@ -5,6 +5,7 @@ formatted from the files, a missing file gives a "not recorded" row with the com
 it, and a record from another commit is shown with that commit.
 """
 import json
+import re
 from pathlib import Path
 
 import pandas as pd
@@ -64,6 +65,7 @@ def test_every_row_of_an_empty_checkout_says_not_recorded_with_its_command(empty
     assert len(rows) == len(readme_table.ROW_BUILDERS)
     for row in rows:
         assert row.result.startswith("not recorded: run `python -m "), row
+        assert not re.search(r"\d", re.sub(r"SI Fig\. S\d+[a-z]?", "", row.check)), row  # figure ids only
         assert not any(character.isdigit() for character in row.result.split("`")[0]), row
     commands = " ".join(row.result for row in rows)
     for name in ("rmd.json", "rmd_large.json", "rmd_8192.json", "kernel.json", "meanfield.json"):
@@ -111,6 +113,7 @@ def test_large_rmd_rows_read_their_own_records_when_they_exist(empty_root):
     _record(empty_root / "benchmarks/results/rmd_large.json", "rmd",
             _rmd_results([_rmd_row(2048), _rmd_row(4096, steps=144, converged=False)]))
     row = readme_table.rmd_large_row(empty_root, "rmd_large", "x")
+    assert row.check == "x, 2048² and 4096²"
     assert "2048²: 40 steps, 5 pairs per step, peak RSS 2 GiB (bem.memory estimate 1.5 GiB)" in row.result
     assert "4096²: 144 steps (not converged)" in row.result
     assert readme_table.rmd_large_row(empty_root, "rmd_8192", "y").result.startswith("not recorded")
