@@ -69,6 +69,7 @@ CELL = 1e-3  # m
 MALLOC_SETTINGS = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
 SOLID_ARGS = (40e6, 0.49)  # Young's modulus (Pa), Poisson ratio: a stratum-corneum-like half-space
 PRESSURE_RATIO = 0.05  # p0 / (E* h')
+RMS_SLOPE = 1.0  # h' of the surface
 TOLERANCE = 1e-8
 SEED = 2018
 SOLVE_REPEATS = 3  # solves per size up to 1024 x 1024 (the fastest is reported)
@@ -115,7 +116,7 @@ def make_problem(n: int):
     from persson.spectrum import SelfAffinePSD
 
     psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * 2 * np.pi / CELL, q_cutoff=n * np.pi / CELL / 2,
-                        q_min=2 * np.pi / CELL, rms_slope=1.0)
+                        q_min=2 * np.pi / CELL, rms_slope=RMS_SLOPE)
     surface = random_surface(psd, n, CELL, rng=SEED)
     solid = HalfSpace(*SOLID_ARGS)
     pressure = PRESSURE_RATIO * solid.reduced_modulus * surface.rms_slope()
@@ -288,7 +289,7 @@ def main(argv=None) -> int:
     if args.json:
         settings = {"sizes": args.sizes, "cg_max": args.cg_max, "lj_max": args.lj_max, "double_max": args.double_max,
                     "tamaas_max": args.tamaas_max, "default_malloc": args.default_malloc,
-                    "pressure_ratio": PRESSURE_RATIO, "tolerance": TOLERANCE, "seed": SEED,
+                    "pressure_ratio": PRESSURE_RATIO, "rms_slope": RMS_SLOPE, "tolerance": TOLERANCE, "seed": SEED,
                     "solve_repeats": SOLVE_REPEATS}
         write_record(args.json, "rmd", command_line("benchmarks.bench_rmd", argv),
                      {"settings": settings, "rows": rows})

@@ -308,10 +308,12 @@ def rmd_cg_row(root: Path) -> Row:
 
 def rmd_speed_row(root: Path) -> Row:
     source, rows = _rmd_rows(root, "rmd")
-    check = "RMD hard wall, rms slope 1, load control"
+    check = "RMD hard wall, load control"
     if not rows:
         return Row(check, _not_recorded(RMD_COMMANDS["rmd"]), NO_SOURCE)
     settings = source.results["settings"]
+    if "rms_slope" in settings:
+        check += f", rms slope {_number(settings['rms_slope'])}"
     parts = []
     for row in rows:
         text = (f"{_size(row['n'])}: {row['steps']} steps, {_number(row['step_cost_pairs'])} float64 "

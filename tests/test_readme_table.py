@@ -52,7 +52,7 @@ def _rmd_row(n: int, **extra) -> dict:
 
 
 def _rmd_results(rows: list) -> dict:
-    return {"settings": {"pressure_ratio": 0.05, "tolerance": 1e-8}, "rows": rows}
+    return {"settings": {"pressure_ratio": 0.05, "rms_slope": 1.0, "tolerance": 1e-8}, "rows": rows}
 
 
 @pytest.fixture
@@ -94,7 +94,7 @@ def test_a_record_from_another_commit_is_shown_with_its_commit_and_dirty_flag(em
     assert "256²: 40 steps, 5 float64 rfft2+irfft2 pairs per step" in row.result
     assert "(2.2 rfft2 per step by count), 12× faster than our CG (300 iterations)" in row.result
     assert "on this machine 2 s, a pair 10 ms" in row.result
-    assert row.check.endswith("p0/(E* h') = 0.05 (A/A0 = 10.4 %), tol 1e-8")
+    assert row.check == "RMD hard wall, load control, rms slope 1, p0/(E* h') = 0.05 (A/A0 = 10.4 %), tol 1e-8"
     cg = readme_table.rmd_cg_row(empty_root)
     assert cg.result == "256²: identical contact area, pressures within 5.9e-9 (relative L2), separations within 1.2e-8 h_rms"
 
