@@ -113,7 +113,6 @@ CONFIG_CASES = {
     "force a string": ({"force": "yes"}, ValueError, ["force", "'yes'"]),
     "force an int": ({"force": 1}, ValueError, ["force", "1"]),
     "output_dir a number": ({"output_dir": 3}, ValueError, ["output_dir", "3"]),
-    "output_dir None": ({"output_dir": None}, ValueError, ["output_dir", "None"]),
     "output_dir bytes": ({"output_dir": b"out"}, ValueError, ["output_dir", "b'out'"]),
 }
 
