@@ -57,8 +57,13 @@ the step ``alpha = 4 / (sqrt L + sqrt mu)^2`` (optimal heavy-ball for a spectrum
 The lower bound ``mu = SPECTRUM_FLOOR`` follows from the Schur complement (the compliance of
 the free nodes is at least the inverse of their stiffness) with a margin for the mean mode; the
 upper bound ``L`` grows with the grid and is adapted on the fly from the Rayleigh quotient of the
-velocity, ``<v, -delta f> / <v, pi>``, raised by ``BOUND_MARGIN`` when it is exceeded and let
-decay by ``BOUND_DECAY`` per step towards ``BOUND_MARGIN`` times the largest recent quotient.
+velocity, ``<v, -delta f> / <v, pi>``, raised by ``BOUND_MARGIN`` when it is exceeded and, once
+the contact set has settled (fewer than ``SETTLED_FRACTION`` of the nodes entering contact in a
+step), let decay by ``BOUND_DECAY`` per step towards ``BOUND_MARGIN`` times the largest recent
+quotient.  Before that the quotients, dominated by the long waves of the first approach,
+underestimate the top of the transient's spectrum, which on large grids lies well above the
+solution's: a cold start on more than ``TRANSIENT_REFERENCE_NODES`` nodes per side starts the
+bound higher accordingly, so that the transient stays stable instead of turning chaotic.
 Where the quotients underestimate ``L`` (a stiff layer on a soft base: the held patches pin the
 layer, and the top modes are clipped at the wall before they dominate the velocity) the dynamics
 turns chaotic without making progress; after ``STALL_STEPS * sqrt(L / mu)`` steps without
@@ -141,7 +146,8 @@ SPECTRUM_FLOOR = 0.7
 """Lower spectral bound ``mu`` of the mass-weighted operator used for the damping (dimensionless)."""
 
 INITIAL_BOUND_PREFACTOR, INITIAL_BOUND_EXPONENT = 0.15, 0.7
-"""Cold-start upper bound ``L = 0.15 n^0.7`` (``n`` nodes per side), adapted during the run.
+"""Cold-start upper bound ``L = 0.15 n^0.7`` (``n`` nodes per side; times ``sqrt(n / TRANSIENT_REFERENCE_NODES)``
+above that grid), adapted during the run.
 
 Measured largest eigenvalues of the mass-weighted operator at the solution of self-affine
 surfaces rough down to the grid scale (10 % contact): 5.7, 9.3, 14.7 and 24.3 at n = 256, 512,
@@ -151,8 +157,23 @@ chaotic transient, an overestimate only a slower rate until the bound has decaye
 BOUND_MARGIN = 1.3
 """Factor between the largest measured Rayleigh quotient and the bound ``L``."""
 
-BOUND_DECAY = 0.98
-"""Per-step decay of ``L`` while no quotient comes near it (lets a transient overshoot relax)."""
+BOUND_DECAY = 0.8
+"""Per-step decay of ``L``, once the contact set has settled, while no quotient comes near it (lets a
+transient overshoot relax within a few steps, down to ``BOUND_MARGIN`` times the largest recent quotient)."""
+
+TRANSIENT_REFERENCE_NODES = 1024
+"""Cold start on grids of more than this many nodes per side: the initial bound is raised by
+``sqrt(n / TRANSIENT_REFERENCE_NODES)``.  The contact set of the cold start's transient is more
+fragmented than the solution's, and its largest eigenvalue grows faster with the grid: measured by
+power iteration at 4096^2, 55 after 4 steps and 83 after 22 against about 43 at the solution
+(``benchmarks/bench_rmd.py`` surface).  Below it, the bound starts above the quotients the transient
+reaches, and an underestimate makes the transient chaotic: the chaotic quotients then inflate ``L``
+(to 5 times the final one at 4096^2, 20 times at 8192^2)."""
+
+SETTLED_FRACTION = 1e-3
+"""The contact set has settled once fewer than this fraction of the nodes enter contact in one step.
+Until then ``L`` is only raised, never decayed: the quotients of the transient (dominated by the long
+waves of the first approach) underestimate the top of its spectrum."""
 
 BOUND_WINDOW = 20
 """Number of recent Rayleigh quotients that floor the decay of ``L``."""
@@ -231,19 +252,23 @@ class _SpectralBound:
     ``BOUND_WINDOW`` quotients, and never below a floor that each stall restart raises.
     """
 
-    def __init__(self, bound: float):
+    def __init__(self, bound: float, nodes: int):
         self.bound = bound
         self.restarts = 0
+        self.settled = False
         self._floor = SPECTRUM_FLOOR * BOUND_MARGIN
+        self._settled_count = SETTLED_FRACTION * nodes
         self._recent: list[float] = []
         self._best_residual, self._best_step = np.inf, 0
 
-    def observe(self, quotient: float) -> None:
-        """Adapt ``L`` to the Rayleigh quotient ``<v, -delta f> / <v, pi>`` of the last move."""
+    def observe(self, quotient: float, entered: int | None) -> None:
+        """Adapt ``L`` to the Rayleigh quotient ``<v, -delta f> / <v, pi>`` of the last move, in which
+        ``entered`` nodes entered contact (``SETTLED_FRACTION``: no decay before the set settles)."""
         self._recent = (self._recent + [quotient])[-BOUND_WINDOW:]
+        self.settled = self.settled or entered is None or entered < self._settled_count  # None: a rule that does not count
         if quotient > self.bound:
             self.bound = BOUND_MARGIN * quotient
-        elif quotient < self.bound / BOUND_MARGIN:
+        elif quotient < self.bound / BOUND_MARGIN and self.settled:
             self.bound = max(self._floor, self.bound * BOUND_DECAY, BOUND_MARGIN * max(self._recent))
 
     def idle(self, step: int) -> int:
@@ -487,7 +512,8 @@ class RMDSolver:
             bound = initial.spectral_bound
         else:
             gap = np.maximum(control.rigid_level(heights, spectrum, kernel) - heights, 0.0)
-            bound = INITIAL_BOUND_PREFACTOR * np.sqrt(gap.size) ** INITIAL_BOUND_EXPONENT
+            side = np.sqrt(gap.size)
+            bound = INITIAL_BOUND_PREFACTOR * side**INITIAL_BOUND_EXPONENT * max(1.0, np.sqrt(side / TRANSIENT_REFERENCE_NODES))
         self._rule.initial_gap(gap)
         relaxed = self._separated(heights, control, bound)
         precision, switch_step = self.precision, None
@@ -579,8 +605,9 @@ class RMDSolver:
                 0.0 if evaluation.residual_sq == 0 else np.inf)
             return demand, evaluation, scale, residual
 
-        spectral_bound = _SpectralBound(bound)
+        spectral_bound = _SpectralBound(bound, nodes)
         previous = None  # (<v, f_old>, <v, pi>) of the last move
+        entered = 0  # nodes that entered contact in the last move
         history = []
         external = control.initial_pressure
         residual_stress = np.inf  # rms force imbalance of the last evaluation (Pa)
@@ -599,7 +626,7 @@ class RMDSolver:
                 return _Relaxed(gap, np.array(demand), external, history, False, np.inf, spectral_bound.bound,
                                 spectral_bound.restarts, diverged=True)
             if previous is not None and previous[1] > 0:
-                spectral_bound.observe((previous[0] - backend.vdot(velocity, evaluation.force)) / previous[1])
+                spectral_bound.observe((previous[0] - backend.vdot(velocity, evaluation.force)) / previous[1], entered)
             if spectral_bound.stalled(residual, step, lambda: not evaluation.dynamic.all()):
                 momentum.fill(0.0)  # unstable: restart from rest with the doubled bound
             if residual < tol or step == max_steps:
@@ -620,7 +647,7 @@ class RMDSolver:
             constraint.project(velocity, evaluation)
             gap += velocity
             constraint.restore(gap, rule)
-            rule.settle(gap, momentum, velocity, evaluation, demand)
+            entered = rule.settle(gap, momentum, velocity, evaluation, demand)
             previous = (backend.vdot(velocity, force), backend.vdot(velocity, momentum))
         return _Relaxed(gap, np.array(demand), external, history, converged, balance, spectral_bound.bound,
                         spectral_bound.restarts)

@@ -59,7 +59,7 @@ class OffsetWallRule:
         return Evaluation(force.astype(self._dtype), free, free, self._backend.vdot(force, force), external)
 
     def settle(self, gap, momentum, velocity, evaluation, demand):
-        stop_nodes(np.flatnonzero(gap < self.floor), self.floor, gap, momentum, velocity)
+        return stop_nodes(np.flatnonzero(gap < self.floor), self.floor, gap, momentum, velocity)
 
     def separation(self, gap):
         return np.maximum(gap, self.floor)

@@ -75,9 +75,12 @@ class ContactRule(Protocol):
         (removing, under displacement control, the mean force of the free nodes); ``guess`` is
         the last ``p_ext`` (Pa), used to sort nodes before the new one is known
         (``control.sorting_pressure(guess)``).
-    settle(gap, momentum, velocity, evaluation, demand)
+    settle(gap, momentum, velocity, evaluation, demand) -> int
         After the dynamic move: project the nodes the law constrains (stop nodes at a wall, set
-        held nodes to the separation carrying their stress), zeroing their momentum and velocity.
+        held nodes to the separation carrying their stress), zeroing their momentum and velocity;
+        return the number of free nodes stopped (they enter contact), the solver's measure of
+        how much the contact set still changes (a rule that returns None is taken as settled:
+        the spectral bound may decay from the first step, as before this count existed).
     separation(gap) -> numpy.ndarray
         The physical separation ``u`` (m, >= 0) of a gap.
     contact_stress(gap, pressure) -> (numpy.ndarray, numpy.ndarray)
@@ -93,7 +96,7 @@ class ContactRule(Protocol):
 
     def evaluate(self, gap, demand, control, guess, free_weights) -> Evaluation: ...
 
-    def settle(self, gap, momentum, velocity, evaluation, demand) -> None: ...
+    def settle(self, gap, momentum, velocity, evaluation, demand) -> int: ...
 
     def separation(self, gap: np.ndarray) -> np.ndarray: ...
 
@@ -107,12 +110,14 @@ def force_buffers(backend, shape: tuple[int, int], work_dtype) -> tuple[np.ndarr
     return backend.empty(shape), backend.empty(shape, work_dtype), backend.empty(shape, bool)
 
 
-def stop_nodes(nodes: np.ndarray, landing: float, gap, momentum, velocity) -> None:
-    """Put the listed nodes (flat indices) at the gap ``landing`` (m) with zero momentum and velocity."""
+def stop_nodes(nodes: np.ndarray, landing: float, gap, momentum, velocity) -> int:
+    """Put the listed nodes (flat indices) at the gap ``landing`` (m) with zero momentum and velocity;
+    return how many there were."""
     if nodes.size:
         gap.ravel()[nodes] = landing
         momentum.ravel()[nodes] = 0.0
         velocity.ravel()[nodes] = 0.0
+    return int(nodes.size)
 
 
 class PlasticCap:

@@ -71,10 +71,10 @@ class HardWallRule:
         force = np.multiply(force, dynamic, out=self._work_force)
         return Evaluation(force, dynamic, free, self._backend.vdot(force, force), external_pressure)
 
-    def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
+    def settle(self, gap, momentum, velocity, evaluation, demand) -> int:
         """After the move: free nodes that reached the wall stop there (held; momentum zeroed),
-        and so do plastic nodes that rose back to it."""
-        stop_nodes(np.flatnonzero(self.cap.returned(gap, evaluation, 0.0)), 0.0, gap, momentum, velocity)
+        and so do plastic nodes that rose back to it; returns how many stopped."""
+        return stop_nodes(np.flatnonzero(self.cap.returned(gap, evaluation, 0.0)), 0.0, gap, momentum, velocity)
 
     def separation(self, gap: np.ndarray) -> np.ndarray:
         return np.maximum(gap, 0.0)

@@ -145,10 +145,11 @@ class SmoothWallRule:
         force = np.multiply(imbalance, dynamic, out=self._work_force)
         return Evaluation(force, dynamic, free, residual_sq, external_pressure, held)
 
-    def settle(self, gap, momentum, velocity, evaluation, demand) -> None:
+    def settle(self, gap, momentum, velocity, evaluation, demand) -> int:
         """Held nodes take the separation that carries the demanded stress (a node asked for more
         than the hardness goes plastic, just below ``u_pl``); free nodes thrown below the landing
-        gap are put back at it."""
+        gap are put back at it.  Returns the number of free nodes stopped (put back, or entering
+        the held set)."""
         held = evaluation.held
         flat = gap.ravel()
         target = np.maximum(demand.ravel()[held] + evaluation.external_pressure, self.release_stress)
@@ -156,11 +157,12 @@ class SmoothWallRule:
         if self.cap.active:
             held_gap = np.where(target < self.cap.hardness, held_gap, self.floor * (1.0 - 1e-12))
         flat[held] = held_gap
-        stop_nodes(np.flatnonzero(self.cap.returned(gap, evaluation, self.landing)), self.landing, gap, momentum,
-                   velocity)
+        stopped = stop_nodes(np.flatnonzero(self.cap.returned(gap, evaluation, self.landing)), self.landing, gap,
+                             momentum, velocity)
         entering = np.flatnonzero(evaluation.free & (gap < self.stiff_gap))  # held from the next step on
         momentum.ravel()[entering] = 0.0
         velocity.ravel()[entering] = 0.0
+        return stopped + int(entering.size)
 
     def separation(self, gap: np.ndarray) -> np.ndarray:
         return np.maximum(gap, self.floor)
