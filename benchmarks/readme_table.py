@@ -70,8 +70,13 @@ def _number(value: float, digits: int = 2) -> str:
         return str(rounded)
     if rounded == 0 or 1e-3 <= abs(rounded) < 1e5:
         return f"{rounded:.{max(digits, 1) + 6}g}"
-    mantissa, exponent = f"{rounded:.{digits}g}".split("e")
-    return f"{mantissa}e{int(exponent)}"
+    return _strip_zeros(_sci(rounded, digits))
+
+
+def _strip_zeros(text: str) -> str:
+    """``5.90e-9`` -> ``5.9e-9``: the trailing zeros of a scientific mantissa."""
+    mantissa, exponent = text.split("e")
+    return f"{mantissa.rstrip('0').rstrip('.') if '.' in mantissa else mantissa}e{exponent}"
 
 
 def _sci(value: float, digits: int = 2) -> str:

@@ -214,6 +214,7 @@ def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empt
 
 @pytest.mark.parametrize("value, digits, text", [
     (550.2, 2, "550"), (0.0612, 2, "0.061"), (1.0e-5, 2, "1e-5"), (5.94e-9, 2, "5.9e-9"), (1.25, 3, "1.25"),
-    (123456.0, 2, "1.2e5"), (0.0, 2, "0"), (float("nan"), 2, "nan"), (-0.0404, 2, "-0.04")])
+    (123456.0, 2, "1.2e5"), (0.0, 2, "0"), (float("nan"), 2, "nan"), (-0.0404, 2, "-0.04"),
+    (1.2e-4, 2, "1.2e-4"), (3.0e-4, 2, "3e-4"), (-7.1e-4, 2, "-7.1e-4")])  # below 1e-3 but above 1e-5: Python's g keeps no exponent
 def test_number_formatting(value, digits, text):
     assert readme_table._number(value, digits) == text
