@@ -164,6 +164,11 @@ def _make_command(figure: str) -> str:
 # rows from the figure data
 
 
+def _unconverged_note(table) -> str:
+    """`` (not all converged)`` when a solve of the figure's table did not converge, else empty."""
+    return "" if bool(table["converged"].all()) else " (not all converged)"
+
+
 def westergaard_row(root: Path) -> Row:
     source = load_csv(root, "S3a_rmd")
     check = "Westergaard sinusoid (SI Fig. S3a)"
@@ -175,7 +180,7 @@ def westergaard_row(root: Path) -> Row:
     return Row(f"{check}, {nodes} nodes per wavelength",
                f"contact edges within {_number(worst)} grid spacings of the analytic edges at {len(table)} loads "
                f"up to A/A0 = {_number(float(table['area_fraction'].max()))}"
-               + ("" if bool(table["converged"].all()) else " (not all converged)"),
+               + _unconverged_note(table),
                source.citation())
 
 
@@ -192,7 +197,7 @@ def coated_sphere_row(root: Path) -> Row:
     return Row(check,
                f"contact radius within {', '.join(worst)} of the semi-analytic radius, loads "
                f"{_number(float(forces.min()))} to {_number(float(forces.max()))} N"
-               + ("" if bool(table["converged"].all()) else " (not all converged)"),
+               + _unconverged_note(table),
                source.citation())
 
 
@@ -241,7 +246,7 @@ def grid_convergence_row(root: Path) -> Row:
     citations = source.citation() + ("" if limits is None else ", " + limits.citation())
     return Row(f"{check}, {_size(grids[0])} to {_size(grids[-1])}",
                f"change from {_size(grids[-2])} to {_size(grids[-1])}: " + "; ".join(parts)
-               + ("" if bool(table["converged"].all()) else " (not all converged)"), citations)
+               + _unconverged_note(table), citations)
 
 
 def _signed_percent(value: float) -> str:
