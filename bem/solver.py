@@ -166,9 +166,10 @@ TRANSIENT_REFERENCE_NODES = 1024
 ``sqrt(n / TRANSIENT_REFERENCE_NODES)``.  The contact set of the cold start's transient is more
 fragmented than the solution's, and its largest eigenvalue grows faster with the grid: measured by
 power iteration at 4096^2, 55 after 4 steps and 83 after 22 against about 43 at the solution
-(``benchmarks/bench_rmd.py`` surface).  Below it, the bound starts above the quotients the transient
-reaches, and an underestimate makes the transient chaotic: the chaotic quotients then inflate ``L``
-(to 5 times the final one at 4096^2, 20 times at 8192^2)."""
+(``benchmarks/bench_rmd.py`` surface).  Up to this grid the plain cold-start bound stays above the
+transient's top eigenvalue; beyond it an underestimate turns the transient chaotic, and the chaotic
+quotients then inflate ``L`` to several times its final value, which costs far more steps than a
+start that is too high."""
 
 SETTLED_FRACTION = 1e-3
 """The contact set has settled once fewer than this fraction of the nodes enter contact in one step.

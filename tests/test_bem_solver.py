@@ -518,3 +518,39 @@ def test_loads_below_the_resolution_stay_at_first_contact(micron_rough, pressure
     assert state.converged and state.n_steps < 100
     assert abs(state.mean_separation - top) < 1e-6 * micron_rough.rms_height()
     assert abs(state.mean_pressure - pressure) <= 1e-8 * state.parameters["pressure_resolution"]
+
+
+def test_spectral_bound_holds_until_the_contact_set_settles_then_decays():
+    """The bound is only raised while many nodes still enter contact per step (the transient), then decays."""
+    from bem.solver import BOUND_DECAY, BOUND_MARGIN, SETTLED_FRACTION, _SpectralBound
+    nodes = 10_000
+    busy, quiet = int(2 * SETTLED_FRACTION * nodes), int(0.5 * SETTLED_FRACTION * nodes)
+    bound = _SpectralBound(50.0, nodes)
+    for _ in range(30):  # low quotients while the set churns: no decay
+        bound.observe(2.0, busy)
+    assert bound.bound == 50.0 and not bound.settled
+    bound.observe(60.0, busy)  # an exceeded bound is raised at once
+    assert bound.bound == pytest.approx(BOUND_MARGIN * 60.0)
+    raised = bound.bound
+    bound.observe(2.0, quiet)  # settled: decays, floored by the recent quotients (60 is still among them)
+    assert bound.settled and bound.bound == pytest.approx(max(raised * BOUND_DECAY, BOUND_MARGIN * 60.0))
+    counting = _SpectralBound(50.0, nodes)
+    counting.observe(2.0, None)  # a rule that does not count is taken as settled
+    assert counting.settled and counting.bound == pytest.approx(50.0 * BOUND_DECAY)
+
+
+def test_hard_wall_settle_returns_the_nodes_that_entered_contact():
+    """The count the spectral bound's settling test uses: free nodes stopped at the wall in this move."""
+    from bem.rules.base import Evaluation
+    from bem.rules.hard_wall import HardWallRule
+    kernel = SpectralKernel.from_solid(SKIN, (8, 8), (CELL, CELL))
+    rule = HardWallRule(kernel, hardness=None)
+    gap = np.full((8, 8), 1e-6)
+    gap[0, :3] = -1e-7  # three free nodes moved through the wall
+    free = np.ones((8, 8), dtype=bool)
+    free[1, 0] = False  # a held node below the wall is not counted (it was not free)
+    gap[1, 0] = -1e-7
+    evaluation = Evaluation(np.zeros((8, 8)), free.copy(), free, 0.0, 0.0)
+    momentum, velocity = np.ones((8, 8)), np.ones((8, 8))
+    assert rule.settle(gap, momentum, velocity, evaluation, np.zeros((8, 8))) == 3
+    assert np.all(gap[0, :3] == 0.0) and np.all(momentum[0, :3] == 0.0) and momentum[1, 0] == 1.0
