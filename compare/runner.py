@@ -124,9 +124,12 @@ def _relative(path: Path, root: Path) -> str:
         return str(path)
 
 
-def build_figure(figure_id: str, entry: Any, config: RunConfig) -> FigureOutcome:
+def build_figure(figure_id: str, entry: Any, config: RunConfig, source: Mapping[str, Any] | None = None) -> FigureOutcome:
     """Build one figure (``entry``: module path or contract object); never raises for figure errors.
 
+    ``source`` is :func:`persson.provenance.build_info` as the build found the tree before it wrote
+    anything (:func:`make_figures` takes it once); without it, it is taken now.  A build that
+    rewrites a committed gallery would otherwise see its own outputs as uncommitted changes.
     Cached data that fail to draw or export (an entry of an older structure under the same key)
     are recomputed once, with a one-line note on the ``compare.runner`` logger.
     """
@@ -139,9 +142,9 @@ def build_figure(figure_id: str, entry: Any, config: RunConfig) -> FigureOutcome
         cache = DataCache(config.cache_dir)
         data = None if config.force else cache.load(figure_id, key)
         status = "computed" if data is None else "cached"
+        source = build_info() if source is None else source
         if data is None:
-            data = _compute_and_cache(figure, key, cache, config)
-        source = build_info()
+            data = _compute_and_cache(figure, key, cache, config, source)
         header = {"figure": figure_id, "title": figure.TITLE, "caption": figure.CAPTION,
                   "mode": config.mode, "version": persson.__version__,
                   "git_commit": source["git_commit"] or "unknown", "git_dirty": source["git_dirty"],
@@ -156,7 +159,7 @@ def build_figure(figure_id: str, entry: Any, config: RunConfig) -> FigureOutcome
             logger.warning("note: cached data of %s did not draw (%s: %s); recomputing",
                            figure_id, type(exc).__name__, exc)
             status, files[:] = "computed", []
-            _write_outputs(figure, _compute_and_cache(figure, key, cache, config), header, config, files)
+            _write_outputs(figure, _compute_and_cache(figure, key, cache, config, source), header, config, files)
     except Exception as exc:  # one figure's failure must not stop the others
         error = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__, limit=-4))
         return FigureOutcome(figure_id, "failed", time.perf_counter() - start, tuple(files), error)
@@ -172,14 +175,15 @@ def _computation_header(record: Mapping[str, Any]) -> dict[str, Any]:
     return {field: record.get(field, "unknown") for field in COMPUTATION_FIELDS}
 
 
-def _compute_and_cache(figure: Any, key: str, cache: DataCache, config: RunConfig) -> dict[str, pd.DataFrame]:
+def _compute_and_cache(figure: Any, key: str, cache: DataCache, config: RunConfig,
+                       source: Mapping[str, Any]) -> dict[str, pd.DataFrame]:
     """Compute the figure's data, store them with their computation record, and return what the cache gives back.
 
     The record (:data:`COMPUTATION_FIELDS`): the git commit and dirty flag of the code that
     computed, the wall seconds of ``compute(config)``, and the jobs and executor it ran with.
     """
     figure_id = figure.FIGURE_ID
-    source, start = build_info(), time.perf_counter()
+    start = time.perf_counter()
     data = check_figure_data(figure_id, figure.compute(config))
     record = {"computed_commit": source["git_commit"] or "unknown", "computed_dirty": source["git_dirty"],
               "compute_seconds": round(time.perf_counter() - start, 1), "compute_jobs": config.jobs,
@@ -336,13 +340,14 @@ def make_figures(ids: Sequence[str] | None = None, config: RunConfig | None = No
     check_output_dir(config.output_dir)
     with lock_output(config):
         remove_temporaries(_output_directories(config))  # left by a make that was killed
+        source = build_info()  # the tree before this build writes into it
         try:
             with terminate_on_signals():
                 if workers <= 1:
-                    outcomes = [build_figure(i, mapping[i], config)
+                    outcomes = [build_figure(i, mapping[i], config, source)
                                 for i in progress(wanted, total=len(wanted), desc="figures")]
                     return BuildReport(tuple(outcomes), config.output_dir)
-                return _build_in_processes(wanted, mapping, config, workers)
+                return _build_in_processes(wanted, mapping, config, workers, source)
         except BaseException:
             remove_temporaries(_output_directories(config))  # the workers are gone by now
             raise
@@ -370,10 +375,10 @@ def _wanted_ids(ids: Sequence[str] | None, mapping: Mapping[str, Any]) -> tuple[
 
 
 def _build_in_processes(wanted: Sequence[str], mapping: Mapping[str, Any], config: RunConfig,
-                        workers: int) -> BuildReport:
+                        workers: int, source: Mapping[str, Any]) -> BuildReport:
     by_id: dict[str, FigureOutcome] = {}
     with process_pool(workers) as pool:
-        futures = {pool.submit(build_figure, i, mapping[i], config): i for i in wanted}
+        futures = {pool.submit(build_figure, i, mapping[i], config, source): i for i in wanted}
         for future in progress(as_completed(futures), total=len(futures), desc="figures"):
             figure_id = futures[future]
             try:

@@ -414,3 +414,19 @@ def test_jobs_above_the_core_count_are_capped_with_a_warning(tmp_path, caplog):
     assert report.ok
     assert any(f"jobs=10000 is more than the {usable_cores()} usable cores" in r.getMessage()
                for r in caplog.records)
+
+
+class SecondCountingFigure(CountingFigure):
+    FIGURE_ID = "Count2"
+
+
+def test_the_tree_state_is_taken_once_before_the_build_writes(tmp_path, monkeypatch, capsys):
+    """A build that rewrites a committed gallery must not record its own outputs as uncommitted changes."""
+    states = iter([{"package_version": persson.__version__, "git_commit": "a" * 40, "git_dirty": False}])
+    dirty = {"package_version": persson.__version__, "git_commit": "a" * 40, "git_dirty": True}
+    monkeypatch.setattr("compare.runner.build_info", lambda: next(states, dirty))  # dirty from the 2nd call on
+    registry = {"Count": CountingFigure(), "Count2": SecondCountingFigure()}
+    assert _make(tmp_path, registry=registry) == 0
+    for figure_id in registry:
+        header = read_csv_header(tmp_path / "data" / f"{figure_id}_points.csv")
+        assert (header["git_dirty"], header["computed_dirty"]) == ("false", "false"), figure_id
