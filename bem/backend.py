@@ -6,12 +6,16 @@ to a host scalar, and every work array the solver allocates goes through one bac
 owned by :class:`bem.kernel.SpectralKernel`; the transforms of :mod:`bem.surface` (surface
 synthesis, rms slope, resampling), of :meth:`bem.state.ContactState.subsurface_stress` and of
 :mod:`bem.reference.polonsky_keer` go through one too.  No other module of ``bem`` calls an FFT
-library.  The default, :class:`ScipyBackend`, is ``scipy.fft`` (pocketfft, threaded through
-``workers``), BLAS ``axpy`` and numpy reductions.
+library.  :class:`ScipyBackend` is ``scipy.fft`` (pocketfft, threaded through ``workers``),
+BLAS ``axpy`` and numpy reductions; the fused elementwise passes of an RMD step
+(:meth:`ArrayBackend.wall_forces` and the others) are numpy expressions there, one pass per
+operation on one core.
 
-Backends are registered by name (:data:`BACKENDS`): ``"scipy"`` (the default) and ``"numpy"``
-(:class:`bem.backend_numpy.NumpyBackend`, ``numpy.fft``; the demonstration that a second backend
-runs every solve).  A compiled or GPU backend (CuPy, for instance) is one new file with an
+Backends are registered by name (:data:`BACKENDS`): ``"scipy"``, ``"numba"``
+(:class:`bem.backend_numba.NumbaBackend`: ``scipy.fft`` with those passes compiled, each one
+sweep over the grid on all the cores; the default where the optional ``numba`` is installed,
+``pip install "fingercontact[fast]"``) and ``"numpy"`` (:class:`bem.backend_numpy.NumpyBackend`,
+``numpy.fft``; the demonstration that a second backend runs every solve).  A compiled or GPU backend (CuPy, for instance) is one new file with an
 :class:`ArrayBackend` subclass overriding these methods, plus one line in ``_REGISTRY`` below
 (or a call of :func:`register_backend` from the user's code); it is then accepted by name
 wherever a ``backend`` is (``RMDSolver(surface, solid, backend="numpy")``).
@@ -22,8 +26,11 @@ Transform convention (both directions unnormalised forward, ``1/N`` on the way b
 """
 from __future__ import annotations
 
+import functools
 import importlib
+import importlib.util
 import numbers
+import warnings
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Callable
@@ -47,7 +54,10 @@ class ArrayBackend:
     """Interface of a backend: transforms, fused updates, reductions and array creation.
 
     Subclasses implement :meth:`rfft2` and :meth:`irfft2`; the other methods have numpy
-    defaults that a subclass for another device overrides.
+    defaults that a subclass for another device overrides.  The fused passes of an RMD step
+    (:meth:`difference_sumsq` to :meth:`wall_move`) are the reference semantics: numpy, one pass
+    per operation; a compiled backend (:class:`bem.backend_numba.NumbaBackend`) does each in one
+    sweep and must give the same results to rounding, with every sum in float64.
     """
 
     def rfft2(self, field: np.ndarray) -> np.ndarray:
@@ -73,6 +83,63 @@ class ArrayBackend:
     def mean(self, field: np.ndarray) -> float:
         """Mean of all entries, as a host float."""
         return float(np.mean(field))
+
+    # --- fused passes of an RMD step: numpy reference, one pass per operation (the compiled
+    # versions of bem.passes_numba do each in one sweep; the tests compare the two)
+
+    def difference_sumsq(self, first: np.ndarray, second: np.ndarray, out: np.ndarray) -> float:
+        """``out = first - second`` (rounded to the dtype of ``out``); returns ``sum(out**2)``."""
+        np.subtract(first, second, out=out, casting="same_kind")
+        return self.vdot(out, out)
+
+    def scale(self, spectrum: np.ndarray, weights: np.ndarray) -> None:
+        """``spectrum *= weights`` in place (a real weight per entry)."""
+        spectrum *= weights
+
+    def scale_sumsq(self, spectrum: np.ndarray, weights: np.ndarray) -> float:
+        """``spectrum *= weights`` in place; returns ``sum(|spectrum|**2)``."""
+        spectrum *= weights
+        return self.vdot(spectrum, spectrum)
+
+    def add(self, first: np.ndarray, second: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """``out = first + second``; returns ``out``."""
+        return np.add(first, second, out=out)
+
+    def multiply(self, field: np.ndarray, mask: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """``out = field * mask`` (``mask`` boolean or real); returns ``out``."""
+        return np.multiply(field, mask, out=out)
+
+    def heavy_ball(self, momentum: np.ndarray, force: np.ndarray, alpha: float, beta: float) -> None:
+        """The momentum update ``momentum = beta * momentum + alpha * force`` in place."""
+        momentum *= beta
+        self.axpy(momentum, force, alpha)
+
+    def wall_forces(self, gap: np.ndarray, demand: np.ndarray, offset: float, release: float,
+                    free: np.ndarray, force: np.ndarray) -> float:
+        """Forces of the hard wall under a known offset (:class:`bem.rules.hard_wall.HardWallRule`).
+
+        ``free = (gap > 0) | (demand < release)`` (boolean, in place) and
+        ``force = (offset - demand) * free`` in the dtype of ``force``; returns ``sum(force**2)``.
+        ``gap`` in m, ``demand``, ``offset`` and ``release`` in Pa.
+        """
+        np.greater(gap, 0.0, out=free)
+        free |= demand < release
+        np.multiply(np.subtract(offset, demand), free, out=force)
+        return self.vdot(force, force)
+
+    def wall_move(self, gap: np.ndarray, velocity: np.ndarray, momentum: np.ndarray, force: np.ndarray,
+                  free: np.ndarray) -> tuple[int, float, float]:
+        """One move of the hard-wall dynamics: ``gap += velocity``, then the free nodes that went
+        below the wall stop on it (gap, velocity and momentum zeroed there).
+
+        Returns ``(stopped, <velocity, force>, <velocity, momentum>)``: the number of nodes stopped
+        and the two dot products after the stop.
+        """
+        gap += velocity
+        stopped = np.flatnonzero(free & (gap < 0.0))
+        for field in (gap, velocity, momentum):
+            field.ravel()[stopped] = 0.0
+        return int(stopped.size), self.vdot(velocity, force), self.vdot(velocity, momentum)
 
     def empty(self, shape, dtype=np.float64) -> np.ndarray:
         """An uninitialised work array."""
@@ -115,7 +182,21 @@ class ScipyBackend(ArrayBackend):
 
 def default_backend(workers: int = -1) -> ArrayBackend:
     """The default backend (:data:`DEFAULT_BACKEND`) with ``workers`` FFT threads."""
-    return get_backend(DEFAULT_BACKEND, workers)
+    return get_backend(None, workers)
+
+
+@functools.cache
+def _default_name() -> str:
+    """:data:`DEFAULT_BACKEND`, or ``"scipy"`` (with a warning, once) where numba is installed but fails to import."""
+    if DEFAULT_BACKEND == "numba":
+        try:
+            importlib.import_module("bem.backend_numba")
+        except Exception as error:  # an installed numba that does not import (e.g. built for another numpy)
+            warnings.warn(f"numba is installed but bem.backend_numba could not be imported ({error}); "
+                          f"the BEM solver uses the scipy backend (its elementwise passes in numpy)",
+                          RuntimeWarning, stacklevel=3)
+            return "scipy"
+    return DEFAULT_BACKEND
 
 
 # name -> factory: a callable ``factory(workers)`` returning an ArrayBackend, or the path
@@ -123,6 +204,7 @@ def default_backend(workers: int = -1) -> ArrayBackend:
 _REGISTRY: dict[str, Callable[[int], ArrayBackend] | str] = {
     "scipy": ScipyBackend,
     "numpy": "bem.backend_numpy:NumpyBackend",
+    "numba": "bem.backend_numba:NumbaBackend",
 }
 
 BACKENDS: Mapping[str, Callable[[int], ArrayBackend] | str] = MappingProxyType(_REGISTRY)
@@ -130,8 +212,10 @@ BACKENDS: Mapping[str, Callable[[int], ArrayBackend] | str] = MappingProxyType(_
 path).  ``"scipy"``: :class:`ScipyBackend`; ``"numpy"``: :class:`bem.backend_numpy.NumpyBackend`;
 then any added with :func:`register_backend`."""
 
-DEFAULT_BACKEND = "scipy"
-"""Name of the backend used where none is given."""
+DEFAULT_BACKEND = "numba" if importlib.util.find_spec("numba") is not None else "scipy"
+"""Name of the backend used where none is given: ``"numba"`` where numba is installed (the ``fast``
+extra), else ``"scipy"`` (also where an installed numba fails to import: then with a warning).
+The two agree to rounding (tests/test_backend_numba.py)."""
 
 
 def register_backend(name: str, factory: Callable[[int], ArrayBackend] | str, replace: bool = False) -> None:
@@ -182,7 +266,7 @@ def get_backend(backend: ArrayBackend | str | None = None, workers: int = -1) ->
         :class:`ArrayBackend`, or a factory that does not return one.
     """
     if backend is None:
-        backend = DEFAULT_BACKEND
+        backend = _default_name()
     if isinstance(backend, str):
         if backend not in _REGISTRY:
             raise ValueError(f"backend must be one of {tuple(_REGISTRY)} or a bem.backend.ArrayBackend, "

@@ -30,6 +30,7 @@ class LoadControl:
 
     name = "pressure"
     adapts_mean_mode = True  # the mean mode moves, with the contact's compliance as its mass
+    balances_force = False  # balance() leaves the force as the rule formed it (force_offset is final)
 
     def __post_init__(self):
         require_positive("mean_pressure", self.mean_pressure, "Pa")
@@ -100,6 +101,7 @@ class DisplacementControl:
 
     name = "separation"
     adapts_mean_mode = False
+    balances_force = True  # balance() removes the mean force of the free nodes
 
     def __post_init__(self):
         require_positive("mean_separation", self.mean_separation, "m")
@@ -153,6 +155,7 @@ class _FreeMean:
     """Load control: the mean mode is free (no projection)."""
 
     free_weights = None
+    fixes_mean = False
 
     def project(self, velocity, evaluation) -> None:
         pass
@@ -166,6 +169,8 @@ _FREE = _FreeMean()
 
 class _FixedMean:
     """Displacement control: no net motion of the free nodes, and ``<u> = u_bar`` restored after each move."""
+
+    fixes_mean = True
 
     def __init__(self, mean_separation: float, backend, shape, work_dtype):
         self._mean_separation = mean_separation

@@ -91,19 +91,22 @@ a ValueError naming the law if ``interaction`` or ``electroadhesion`` returned i
 separations reached, else an unconverged state (diverged dynamics).
 
 Performance: the solve is FFT-bound.  A step is two FFT pairs (single precision in the
-default mixed mode) plus some fifteen elementwise passes over the grid, all through the
-kernel's backend (:mod:`bem.backend`): work arrays are reused between steps; in the mixed
-precision the momentum, the velocity and the masked force are float32 arrays, the force
-computed in float64 first since its terms cancel to the residual; ``pi += alpha f`` and the
-displacement-control corrections are single ``axpy`` passes, and displacement control keeps
-the free mask as a float array for its dot products.  The passes are memory-bound and numpy
-cannot fuse them, which is what keeps a step above two pairs.  Set ``OPENBLAS_NUM_THREADS=1``
-in the environment (before numpy is imported) and let the FFT use the cores through
-``workers``.  On large grids glibc serves every array with fresh ``mmap`` pages whose page
-faults cost as much as the transforms; ``MALLOC_MMAP_THRESHOLD_=1073741824
-MALLOC_TRIM_THRESHOLD_=1073741824`` in the environment of the Python process avoids that.
-Measured step costs, step counts and memory are in ``benchmarks/bench_rmd.py`` and the README's
-benchmark table.
+default mixed mode) plus the elementwise work between them, all through the kernel's backend
+(:mod:`bem.backend`): work arrays are reused between steps; in the mixed precision the momentum,
+the velocity and the masked force are float32 arrays, the force computed in float64 first since
+its terms cancel to the residual.  The elementwise work is a handful of fused passes
+(:meth:`~bem.backend.ArrayBackend.difference_sumsq`, ``scale_sumsq``, ``add``, ``wall_forces``,
+``heavy_ball``, ``multiply``, ``wall_move``): the hard-wall rule without a hardness, under load
+control, forms its forces and makes its whole move (the stop at the wall and the two dot
+products of the spectral bound included) in one pass each.  numpy evaluates each of them as
+several memory-bound passes on one core, which costs about as much as the transforms; the
+``numba`` backend (the default where the ``fast`` extra is installed) compiles each into one
+sweep over the grid on all the cores.  Set ``OPENBLAS_NUM_THREADS=1`` in the environment
+(before numpy is imported) and let the FFT use the cores through ``workers``.  On large grids
+glibc serves every array with fresh ``mmap`` pages whose page faults cost as much as the
+transforms; ``MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824`` in the
+environment of the Python process avoids that.  Measured step costs, step counts and memory are
+in ``benchmarks/bench_rmd.py`` and the README's benchmark table.
 """
 from __future__ import annotations
 
@@ -642,14 +645,18 @@ class RMDSolver:
                 weighting.set_mean_weight(self._mean_mode_compliance(~evaluation.dynamic, scale))
             force, dynamic = evaluation.force, evaluation.dynamic
             alpha, beta = _heavy_ball(spectral_bound.bound)
-            momentum *= beta
-            backend.axpy(momentum, force, alpha)  # held nodes keep zero momentum: the rules zero it when they stop
+            backend.heavy_ball(momentum, force, alpha, beta)  # held nodes keep zero momentum: the rules zero it
             weighting.apply(momentum, dynamic, out=velocity)
             constraint.project(velocity, evaluation)
-            gap += velocity
-            constraint.restore(gap, rule)
-            entered = rule.settle(gap, momentum, velocity, evaluation, demand)
-            previous = (backend.vdot(velocity, force), backend.vdot(velocity, momentum))
+            moved = None if constraint.fixes_mean or not hasattr(rule, "move") else rule.move(
+                gap, velocity, momentum, evaluation)
+            if moved is None:  # the move step by step
+                gap += velocity
+                constraint.restore(gap, rule)
+                entered = rule.settle(gap, momentum, velocity, evaluation, demand)
+                previous = (backend.vdot(velocity, force), backend.vdot(velocity, momentum))
+            else:  # the rule's fused move: stopped nodes and the dot products after it
+                entered, *previous = moved
         return _Relaxed(gap, np.array(demand), external, history, converged, balance, spectral_bound.bound,
                         spectral_bound.restarts)
 

@@ -82,8 +82,8 @@ class MassWeighting:
         """
         backend = self._backend
         spectrum = backend.rfft2(np.asarray(momentum, dtype=self._weights.dtype))
-        spectrum *= self._weights
-        return np.multiply(backend.irfft2(spectrum, self._shape), mask, out=out)
+        backend.scale(spectrum, self._weights)
+        return backend.multiply(backend.irfft2(spectrum, self._shape), mask, out)
 
 
 class ElasticStress:
@@ -140,15 +140,13 @@ class ElasticStress:
         until the next call; :attr:`rounding_error` estimates its error.
         """
         kernel, backend = self._kernel, self._kernel.backend
-        np.subtract(gap, self._reference_gap, out=self._difference, casting="same_kind")
+        difference_sq = backend.difference_sumsq(gap, self._reference_gap, self._difference)
         spectrum = backend.rfft2(self._difference)
-        spectrum *= self._stiffness
         # Parseval on the half spectrum, every column counted twice: an upper estimate is enough here
-        increment_rms = np.sqrt(2.0 * backend.vdot(spectrum, spectrum)) / self._difference.size
-        difference_rms = np.sqrt(backend.vdot(self._difference, self._difference) / self._difference.size)
+        increment_rms = np.sqrt(2.0 * backend.scale_sumsq(spectrum, self._stiffness)) / self._difference.size
+        difference_rms = np.sqrt(difference_sq / self._difference.size)
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * (increment_rms + difference_rms * self._stiffness_rms)
-        increment = backend.irfft2(spectrum, kernel.shape)
-        return np.add(self._reference, increment, out=self._value)
+        return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape), self._value)
 
 
 def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:

@@ -7,6 +7,7 @@ raise, a surface synthesis, a solve and a subsurface stress through it must stil
 default backend's results: nothing of bem bypasses the seam.
 """
 import ast
+import importlib.util
 import pathlib
 
 import numpy as np
@@ -166,8 +167,9 @@ def test_only_the_backend_modules_call_an_fft_library():
     assert offenders == []
 
 
-def test_the_registry_names_the_two_backends():
-    assert DEFAULT_BACKEND == "scipy" and {"scipy", "numpy"} <= set(BACKENDS)
+def test_the_registry_names_the_three_backends():
+    numba_installed = importlib.util.find_spec("numba") is not None
+    assert DEFAULT_BACKEND == ("numba" if numba_installed else "scipy") and {"scipy", "numpy", "numba"} <= set(BACKENDS)
     assert isinstance(get_backend(), ScipyBackend) and isinstance(default_backend(), ScipyBackend)
     assert get_backend("scipy", workers=2).workers == 2
     assert type(get_backend("numpy")) is NumpyBackend
@@ -224,7 +226,7 @@ def test_get_backend_rejects_unknown_names_and_factories_that_build_no_backend()
         random_surface(PSD, 8, CELL, rng=0, backend="cupy")
 
 
-def test_default_backend_is_scipy_with_the_workers():
+def test_default_backend_is_scipy_fft_with_the_workers():
     kernel = SpectralKernel.from_solid(SKIN, (8, 8), (CELL, CELL), workers=1)
     assert isinstance(kernel.backend, ScipyBackend) and kernel.backend.workers == 1
     field = np.random.default_rng(0).standard_normal((8, 8))

@@ -52,6 +52,11 @@ class HardWallRule:
         (its terms cancel to the residual) and returned masked in the work dtype of the dynamics.
         """
         guess = control.sorting_pressure(guess)
+        if not self.cap.active and not control.balances_force:  # one fused pass (bem.backend.ArrayBackend.wall_forces)
+            residual_sq = self._backend.wall_forces(gap, demand, control.force_offset, -guess, self._free,
+                                                    self._work_force)
+            external_pressure = control.balance(self._work_force, self._free, free_weights, guess, self._backend)
+            return Evaluation(self._work_force, self._free, self._free, residual_sq, external_pressure)
         free = np.greater(gap, 0.0, out=self._free)
         released = np.less(demand, -guess, out=self._mask)  # contact nodes under tension are released
         if self.cap.active:  # ... but not plastic ones: they rise back to the wall first (settle)
@@ -75,6 +80,15 @@ class HardWallRule:
         """After the move: free nodes that reached the wall stop there (held; momentum zeroed),
         and so do plastic nodes that rose back to it; returns how many stopped."""
         return stop_nodes(np.flatnonzero(self.cap.returned(gap, evaluation, 0.0)), 0.0, gap, momentum, velocity)
+
+    def move(self, gap, velocity, momentum, evaluation) -> tuple[int, float, float] | None:
+        """The move of a step whose mean mode is free (load control) in one fused pass, without a hardness:
+        ``gap += velocity``, :meth:`settle`, and the dot products ``<v, f>`` and ``<v, pi>`` after it
+        (:meth:`bem.backend.ArrayBackend.wall_move`); returns ``(stopped, <v, f>, <v, pi>)``, or None
+        with a hardness (the solver then takes the steps one by one)."""
+        if self.cap.active:
+            return None
+        return self._backend.wall_move(gap, velocity, momentum, evaluation.force, evaluation.free)
 
     def separation(self, gap: np.ndarray) -> np.ndarray:
         return np.maximum(gap, 0.0)

@@ -1,0 +1,192 @@
+"""The ``numba`` backend (registered as ``"numba"``, the default where the ``fast`` extra is installed).
+
+It is :class:`bem.backend.ScipyBackend` (``scipy.fft`` transforms) with the fused elementwise
+passes of an RMD step compiled by numba.
+
+numpy runs one pass over the grid per operation and on one core; between its two FFT pairs an
+RMD step makes some fifteen of them, memory-bound, which cost as much as the transforms on large
+grids.  Each function here is one sweep over the grid that does the work of several of those
+passes, on all the cores the backend was given.  Their numpy twins, with the same arguments and
+results, are the methods of :class:`bem.backend.ArrayBackend` (the reference the tests compare
+these with).
+
+Determinism: every reduction sums each grid row in a fixed order and then the rows in order, so
+the results do not depend on the number of threads.  The fast-math flags allow reassociation
+within a row (vectorised sums) but not the assumption of finite values: a NaN or an inf in a
+field still reaches the sums, where the solver detects it.
+
+The kernels compile on first use (a few seconds, cached on disk next to this file when it is
+writable).  Each call runs on as many cores as the backend's ``workers`` names.  numba's
+threading layer is set to ``"workqueue"`` unless the environment names one
+(``NUMBA_THREADING_LAYER``): the OpenMP layer, numba's first choice where no TBB is installed,
+keeps its workers spinning after each pass, and the FFT threads that follow then ran 30-40 %
+slower (measured on a 2048^2 solve on two cores: 7.2 s of transforms against 4.9 s).  The
+workqueue layer does not accept concurrent launches from several Python threads (a thread-pool
+ensemble), so the calls are serialised by a lock.
+"""
+from __future__ import annotations
+
+import os
+import threading
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from .backend import ScipyBackend
+
+__all__ = ["NumbaBackend"]
+
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "workqueue"
+
+_FLAGS = {"nsz", "arcp", "contract", "reassoc"}  # no "nnan"/"ninf": non-finite values must propagate
+_LOCK = threading.Lock()
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _difference_sumsq(first, second, out):
+    rows, columns = out.shape
+    sums = np.zeros(rows)
+    for row in prange(rows):
+        total = 0.0
+        for column in range(columns):
+            out[row, column] = first[row, column] - second[row, column]
+            value = np.float64(out[row, column])  # rounded to the dtype of out, summed in float64
+            total += value * value
+        sums[row] = total
+    return sums
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _scale(spectrum, weights):
+    rows, columns = spectrum.shape
+    sums = np.zeros(rows)
+    for row in prange(rows):
+        total = 0.0
+        for column in range(columns):
+            value = spectrum[row, column] * weights[row, column]
+            spectrum[row, column] = value
+            real, imaginary = np.float64(value.real), np.float64(value.imag)
+            total += real * real + imaginary * imaginary
+        sums[row] = total
+    return sums
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _add(first, second, out):
+    rows, columns = out.shape
+    for row in prange(rows):
+        for column in range(columns):
+            out[row, column] = first[row, column] + second[row, column]
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _multiply(field, mask, out):
+    rows, columns = out.shape
+    for row in prange(rows):
+        for column in range(columns):
+            out[row, column] = field[row, column] * mask[row, column]
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _heavy_ball(momentum, force, alpha, beta):
+    rows, columns = momentum.shape
+    for row in prange(rows):
+        for column in range(columns):
+            momentum[row, column] = beta * momentum[row, column] + alpha * force[row, column]
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _wall_forces(gap, demand, offset, release, free, force):
+    rows, columns = gap.shape
+    sums = np.zeros(rows)
+    for row in prange(rows):
+        total = 0.0
+        for column in range(columns):
+            stress = demand[row, column]
+            moving = (gap[row, column] > 0.0) | (stress < release)
+            free[row, column] = moving
+            force[row, column] = (offset - stress) * moving
+            value = np.float64(force[row, column])  # rounded to the work dtype, summed in float64
+            total += value * value
+        sums[row] = total
+    return sums
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _wall_move(gap, velocity, momentum, force, free):
+    rows, columns = gap.shape
+    sums = np.zeros((rows, 3))
+    for row in prange(rows):
+        stopped, velocity_force, velocity_momentum = 0.0, 0.0, 0.0
+        for column in range(columns):
+            step = np.float64(velocity[row, column])
+            moved = gap[row, column] + step
+            stop = free[row, column] & (moved < 0.0)
+            if stop:
+                moved, step = 0.0, 0.0
+                velocity[row, column] = 0.0
+                momentum[row, column] = 0.0
+            gap[row, column] = moved
+            stopped += stop
+            velocity_force += step * np.float64(force[row, column])
+            velocity_momentum += step * np.float64(momentum[row, column])
+        sums[row, 0], sums[row, 1], sums[row, 2] = stopped, velocity_force, velocity_momentum
+    return sums
+
+
+class NumbaBackend(ScipyBackend):
+    """``scipy.fft`` transforms on ``workers`` threads; the fused passes compiled, on as many cores.
+
+    Parameters
+    ----------
+    workers : int
+        Threads of the transforms and of the compiled passes (nonzero; negative counts back from
+        the number of cores, -1 uses all of them, as in scipy).  Arrays are 2-D and C-contiguous.
+    """
+
+    def __init__(self, workers: int = -1):
+        super().__init__(workers)
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        wanted = cores + 1 + self.workers if self.workers < 0 else self.workers
+        self.threads = max(1, min(wanted, numba.config.NUMBA_NUM_THREADS))
+
+    def _call(self, kernel, *arguments):
+        with _LOCK:
+            numba.set_num_threads(self.threads)
+            return kernel(*arguments)
+
+    def _sum(self, kernel, *arguments):
+        """The kernel's per-row sums added up in order, outside the parallel region (deterministic)."""
+        return np.sum(self._call(kernel, *arguments), axis=0)
+
+    def difference_sumsq(self, first, second, out) -> float:
+        return float(self._sum(_difference_sumsq, first, second, out))
+
+    def scale(self, spectrum, weights) -> None:
+        self._call(_scale, spectrum, weights)
+
+    def scale_sumsq(self, spectrum, weights) -> float:
+        return float(self._sum(_scale, spectrum, weights))
+
+    def add(self, first, second, out):
+        self._call(_add, first, second, out)
+        return out
+
+    def multiply(self, field, mask, out):
+        self._call(_multiply, field, mask, out)
+        return out
+
+    def heavy_ball(self, momentum, force, alpha, beta) -> None:
+        self._call(_heavy_ball, momentum, force, float(alpha), float(beta))
+
+    def wall_forces(self, gap, demand, offset, release, free, force) -> float:
+        return float(self._sum(_wall_forces, gap, demand, float(offset), float(release), free, force))
+
+    def wall_move(self, gap, velocity, momentum, force, free) -> tuple[int, float, float]:
+        stopped, velocity_force, velocity_momentum = self._sum(_wall_move, gap, velocity, momentum, force, free)
+        return int(stopped), float(velocity_force), float(velocity_momentum)
+
+    def __repr__(self) -> str:
+        return f"NumbaBackend(workers={self.workers})"
