@@ -101,6 +101,14 @@ class ArrayBackend:
         spectrum *= weights
         return self.vdot(spectrum, spectrum)
 
+    def half_spectrum_power(self, spectrum: np.ndarray, weights: np.ndarray, columns: int) -> float:
+        """``sum(weights * |spectrum|**2)`` over the full spectrum, from the rfft2 half spectrum of a real
+        field with ``columns`` columns: each column counted twice but the first and, for an even
+        ``columns``, the last (their mirror images are themselves)."""
+        power = np.abs(spectrum).astype(float) ** 2 * weights
+        total = 2.0 * np.sum(power) - np.sum(power[:, 0])
+        return float(total - np.sum(power[:, -1]) if columns % 2 == 0 else total)
+
     def add(self, first: np.ndarray, second: np.ndarray, out: np.ndarray) -> np.ndarray:
         """``out = first + second``; returns ``out``."""
         return np.add(first, second, out=out)

@@ -74,6 +74,22 @@ def _scale(spectrum, weights):
 
 
 @njit(parallel=True, fastmath=_FLAGS, cache=True)
+def _half_spectrum_power(spectrum, weights, columns):
+    rows, half = spectrum.shape
+    last_single = half - 1 if columns % 2 == 0 else -1  # the Nyquist column of an even length
+    sums = np.zeros(rows)
+    for row in prange(rows):
+        total = 0.0
+        for column in range(half):
+            value = spectrum[row, column]
+            real, imaginary = np.float64(value.real), np.float64(value.imag)
+            multiplicity = 1.0 if column == 0 or column == last_single else 2.0
+            total += multiplicity * weights[row, column] * (real * real + imaginary * imaginary)
+        sums[row] = total
+    return sums
+
+
+@njit(parallel=True, fastmath=_FLAGS, cache=True)
 def _add(first, second, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -169,6 +185,9 @@ class NumbaBackend(ScipyBackend):
 
     def scale_sumsq(self, spectrum, weights) -> float:
         return float(self._sum(_scale, spectrum, weights))
+
+    def half_spectrum_power(self, spectrum, weights, columns) -> float:
+        return float(self._sum(_half_spectrum_power, spectrum, weights, int(columns)))
 
     def add(self, first, second, out):
         self._call(_add, first, second, out)

@@ -166,6 +166,6 @@ def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
     kernel : SpectralKernel
         Stiffness ``1/M_zz`` on the rfft2 grid (Pa/m).
     """
-    spectrum = kernel.backend.rfft2(held.astype(np.float32))
-    power = np.abs(spectrum).astype(float) ** 2
-    return float(np.sum(power * kernel.stiffness * half_spectrum_weights(kernel.shape))) / held.size ** 2
+    backend = kernel.backend
+    spectrum = backend.rfft2(held.astype(np.float32))
+    return backend.half_spectrum_power(spectrum, kernel.stiffness, kernel.shape[1]) / held.size ** 2

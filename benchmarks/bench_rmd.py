@@ -6,13 +6,17 @@ rms slope 1) on an N x N periodic grid, half-space, nominal pressure ``p0 / (E* 
 peak resident memory (``resource.getrusage``) is its own.  Per size the child measures, in the
 same process:
 
-* the wall time of one float64 rfft2 + irfft2 pair on the grid (the unit of "step cost"; the
+* after a warm-up solve on 64 x 64 (the compiled backend's kernels compile or load once per process),
+  the wall time of one float64 rfft2 + irfft2 pair on the grid (the unit of "step cost"; the
   fastest of 20, before and after the solves);
 * the RMD hard-wall solve under load control (steps, seconds (fastest of 3 up to 1024 x 1024);
   seconds per step in pairs ("step/pair", wall time); the transforms counted ("rfft2/step":
   rfft2 calls of the profiled solve per step, both precisions: one per pair, plus the lone rfft2
   of the mean-mode update every 8 steps); the share of the solve spent in the FFT kernels, both
   precisions, from a cProfile of the first solve);
+* the backend of the solve (``repr``: ``NumbaBackend`` where the ``fast`` extra is installed)
+  and, optionally, the same solve under the scipy backend (the fused passes in numpy, the
+  solver's path without numba): its seconds as a ratio to the default backend's;
 * optionally the same solve with ``precision="double"`` (every transform in float64): its steps,
   its time per step in pairs, and the difference of the two pressure fields;
 * optionally the Polonsky-Keer CG reference (iterations, seconds, and the differences of the
@@ -139,6 +143,17 @@ def fft_pair_seconds(n: int, repeats: int = 20) -> float:
     return float(np.min(times[1:]))
 
 
+def warm_up() -> None:
+    """One small solve of each kind the child times, so that the one-off compilation (or the loading
+    from numba's disk cache) of the compiled backend's kernels is not timed with the first large solve."""
+    from bem.interactions import LennardJonesWall
+    from bem.solver import RMDSolver
+
+    surface, solid, pressure = make_problem(64)
+    for options in ({}, {"precision": "double"}, {"interaction": LennardJonesWall()}):
+        RMDSolver(surface, solid, **options).solve_pressure(pressure, tol=TOLERANCE)
+
+
 def best_seconds(function, repeats: int) -> float:
     """Fastest wall time of ``repeats`` calls of ``function`` (inf for none)."""
     times = [np.inf]
@@ -160,11 +175,14 @@ def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
     return seconds, calls
 
 
-def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool, with_tamaas: bool) -> dict:
+def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool, with_tamaas: bool,
+              with_numpy_passes: bool) -> dict:
+    from bem.backend import get_backend
     from bem.interactions import LennardJonesWall
     from bem.solver import RMDSolver
 
     surface, solid, pressure = make_problem(n)
+    warm_up()
     pair_before = fft_pair_seconds(n)
     start = time.perf_counter()
     solver = RMDSolver(surface, solid)
@@ -184,8 +202,16 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool, with_tama
         "setup_seconds": setup, "fft_pair_seconds": pair, "step_cost_pairs": seconds / steps / pair,
         "fft_calls": fft_calls, "fft_share": fft_seconds / profiled_seconds,  # both from the profiled solve
         "area_fraction": state.area_fraction, "residual": state.residual,
-        "estimate_mib": memory_estimate_mib(n, with_double),
+        "estimate_mib": memory_estimate_mib(n, with_double), "backend": repr(get_backend()),
     }
+    if with_numpy_passes:
+        numpy_solver = RMDSolver(surface, solid, backend="scipy")
+        start = time.perf_counter()
+        numpy_state = numpy_solver.solve_pressure(pressure, tol=TOLERANCE)
+        numpy_seconds = min(time.perf_counter() - start,
+                            best_seconds(lambda: numpy_solver.solve_pressure(pressure, tol=TOLERANCE), repeats))
+        result.update(numpy_passes_seconds=numpy_seconds, numpy_passes_steps=numpy_state.n_steps,
+                      numpy_passes_step_cost_pairs=numpy_seconds / max(numpy_state.n_steps, 1) / pair)
     if with_double:
         double_solver = RMDSolver(surface, solid, precision="double")
         double = double_solver.solve_pressure(pressure, tol=TOLERANCE)
@@ -223,7 +249,7 @@ def format_table(rows: list[dict]) -> str:
     header = (f"{'N':>5} {'steps':>5} {'RMD s':>8} {'pair ms':>8} {'step/pair':>9} {'rfft2/step':>10} "
               f"{'f64 steps':>9} {'f64 step/pair':>13} {'FFT %':>5} {'peak MiB':>9} {'est MiB':>8} "
               f"{'CG its':>6} {'CG s':>8} {'CG/RMD':>7} {'dA':>9} {'dp/p':>9} {'du/hrms':>9} "
-              f"{'LJ steps':>8} {'LJ/HW':>6} {'TM/RMD':>6} {'dA TM':>9}")
+              f"{'LJ steps':>8} {'LJ/HW':>6} {'TM/RMD':>6} {'dA TM':>9} {'np step/pair':>12} {'np/RMD':>6}  backend")
     lines = [header]
     for row in rows:
         cg = (f"{row['cg_iterations']:>6d} {row['cg_seconds']:>8.2f} {row['cg_seconds'] / row['seconds']:>7.2f} "
@@ -236,10 +262,13 @@ def format_table(rows: list[dict]) -> str:
         tamaas = (f"{row['tamaas_seconds'] / row['seconds']:>6.2f} "
                   f"{row['area_fraction'] - row['tamaas_area_fraction']:>9.1e}" if "tamaas_seconds" in row
                   else f"{'-':>6} {'-':>9}")
+        numpy_passes = (f"{row['numpy_passes_step_cost_pairs']:>12.2f} {row['numpy_passes_seconds'] / row['seconds']:>6.2f}"
+                        if "numpy_passes_seconds" in row else f"{'-':>12} {'-':>6}")
         estimate = f"{row['estimate_mib']:>8.0f}" if row.get("estimate_mib") is not None else f"{'-':>8}"
         lines.append(f"{row['n']:>5d} {row['steps']:>5d} {row['seconds']:>8.2f} {row['fft_pair_seconds'] * 1e3:>8.2f} "
                      f"{row['step_cost_pairs']:>9.2f} {row['fft_calls'] / max(row['steps'], 1):>10.2f} {double} "
-                     f"{100 * row['fft_share']:>5.0f} {row['peak_rss_mib']:>9.0f} {estimate} {cg} {lj} {tamaas}")
+                     f"{100 * row['fft_share']:>5.0f} {row['peak_rss_mib']:>9.0f} {estimate} {cg} {lj} {tamaas} {numpy_passes}  "
+                     f"{row.get('backend', '-')}")
     return "\n".join(lines)
 
 
@@ -260,9 +289,13 @@ def main(argv=None) -> int:
     parser.add_argument("--tamaas-max", type=int, default=1024,
                         help="largest N also solved with tamaas' Polonsky-Keer-Rey, where tamaas is installed")
     parser.add_argument("--with-tamaas", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--numpy-passes-max", type=int, default=2048,
+                        help="largest N also solved with backend='scipy' (the fused passes in numpy)")
+    parser.add_argument("--with-numpy-passes", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child is not None:
-        print(json.dumps(run_child(args.child, args.with_cg, args.with_lj, args.with_double, args.with_tamaas)))
+        print(json.dumps(run_child(args.child, args.with_cg, args.with_lj, args.with_double, args.with_tamaas,
+                                   args.with_numpy_passes)))
         return 0
     rows = []
     for n in args.sizes:
@@ -275,6 +308,8 @@ def main(argv=None) -> int:
             command.append("--with-double")
         if n <= args.tamaas_max:
             command.append("--with-tamaas")
+        if n <= args.numpy_passes_max:
+            command.append("--with-numpy-passes")
         environment = dict(os.environ, OPENBLAS_NUM_THREADS="1")
         if not args.default_malloc:
             environment.update(MALLOC_SETTINGS)
@@ -288,7 +323,8 @@ def main(argv=None) -> int:
     print(format_table(rows))
     if args.json:
         settings = {"sizes": args.sizes, "cg_max": args.cg_max, "lj_max": args.lj_max, "double_max": args.double_max,
-                    "tamaas_max": args.tamaas_max, "default_malloc": args.default_malloc,
+                    "tamaas_max": args.tamaas_max, "numpy_passes_max": args.numpy_passes_max,
+                    "default_malloc": args.default_malloc,
                     "pressure_ratio": PRESSURE_RATIO, "rms_slope": RMS_SLOPE, "tolerance": TOLERANCE, "seed": SEED,
                     "solve_repeats": SOLVE_REPEATS}
         write_record(args.json, "rmd", command_line("benchmarks.bench_rmd", argv),

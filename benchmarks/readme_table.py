@@ -368,6 +368,19 @@ def precision_row(root: Path) -> Row:
     return Row(check, "; ".join(parts), ", ".join(citations))
 
 
+def compiled_passes_row(root: Path) -> Row:
+    check = "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve"
+    found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
+             for row in rows if "numpy_passes_seconds" in row]
+    if not found:
+        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]), NO_SOURCE)
+    parts = [f"{_size(row['n'])}: {_number(row['numpy_passes_seconds'] / row['seconds'], 3)}× faster, "
+             f"{_number(row['step_cost_pairs'])} against {_number(row['numpy_passes_step_cost_pairs'])} pairs per step, "
+             f"{row['steps']} / {row['numpy_passes_steps']} steps" for _, row in found]
+    citations = sorted({source.citation() for source, _ in found})
+    return Row(check, "; ".join(parts), ", ".join(citations))
+
+
 ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
     westergaard_row,
     coated_sphere_row,
@@ -380,6 +393,7 @@ ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
     lambda root: rmd_large_row(root, "rmd_large", "RMD hard wall, larger grids (same surface family)"),
     lambda root: rmd_large_row(root, "rmd_8192", "RMD hard wall, largest grid (same surface family, mixed precision)"),
     precision_row,
+    compiled_passes_row,
 )
 
 

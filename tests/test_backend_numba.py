@@ -213,3 +213,18 @@ def test_an_installed_numba_that_fails_to_import_falls_back_to_scipy_with_a_warn
         monkeypatch.undo()
         bem.backend._default_name.cache_clear()
     assert type(get_backend()) is NumbaBackend
+
+
+@pytest.mark.parametrize("columns", [48, 47])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_half_spectrum_power_is_the_full_spectrum_sum(compiled, columns, dtype):
+    from bem.surface import wavevector_magnitudes
+
+    field = np.random.default_rng(6).standard_normal((64, columns)).astype(dtype)
+    q = wavevector_magnitudes((64, columns), (CELL, CELL))
+    full_q = np.hypot(*np.meshgrid(np.fft.fftfreq(64, CELL / 64), np.fft.fftfreq(columns, CELL / columns),
+                                   indexing="ij")) * 2 * np.pi
+    expected = np.sum(np.sqrt(full_q) * np.abs(np.fft.fft2(field.astype(float))) ** 2)  # weights sqrt(|q|), even
+    spectrum = REFERENCE.rfft2(field)
+    for backend in (compiled, REFERENCE):
+        assert backend.half_spectrum_power(spectrum, np.sqrt(q), columns) == pytest.approx(expected, rel=1e-5)
