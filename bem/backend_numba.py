@@ -22,12 +22,15 @@ threading layer is set to ``"workqueue"`` unless the environment names one
 keeps its workers spinning after each pass, and the FFT threads that follow then ran 30-40 %
 slower (measured on a 2048^2 solve on two cores: 7.2 s of transforms against 4.9 s).  The
 workqueue layer does not accept concurrent launches from several Python threads (a thread-pool
-ensemble), so the calls are serialised by a lock.
+ensemble), so the parallel calls are serialised by a lock.  Each pass is also compiled serially,
+for one thread and for grids below ``PARALLEL_NODES`` nodes.
 """
 from __future__ import annotations
 
 import os
 import threading
+import types
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -43,8 +46,29 @@ if "NUMBA_THREADING_LAYER" not in os.environ:
 _FLAGS = {"nsz", "arcp", "contract", "reassoc"}  # no "nnan"/"ninf": non-finite values must propagate
 _LOCK = threading.Lock()
 
+PARALLEL_NODES = 1 << 17
+"""Grids of fewer nodes run the serial build of a pass: on them the start of a parallel region
+costs more than the sweep (measured at 256^2: the parallel passes made the solve 1.26x slower than
+numpy's, the serial ones not)."""
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+
+class _Pass(NamedTuple):
+    """One pass compiled twice: serially, and in parallel over the grid rows."""
+
+    serial: object
+    parallel: object
+
+
+def _compiled(function) -> _Pass:
+    """Compile ``function`` (its outer loop a ``prange`` over rows) both ways; the serial build under
+    its own qualified name, so that numba's disk cache keeps the two apart."""
+    serial = types.FunctionType(function.__code__, function.__globals__, function.__name__ + "_serial")
+    serial.__qualname__ = function.__qualname__ + "_serial"
+    return _Pass(njit(fastmath=_FLAGS, cache=True)(serial),
+                 njit(parallel=True, fastmath=_FLAGS, cache=True)(function))
+
+
+@_compiled
 def _difference_sumsq(first, second, out):
     rows, columns = out.shape
     sums = np.zeros(rows)
@@ -58,7 +82,7 @@ def _difference_sumsq(first, second, out):
     return sums
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _scale(spectrum, weights):
     rows, columns = spectrum.shape
     sums = np.zeros(rows)
@@ -73,7 +97,7 @@ def _scale(spectrum, weights):
     return sums
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _half_spectrum_power(spectrum, weights, columns):
     rows, half = spectrum.shape
     last_single = half - 1 if columns % 2 == 0 else -1  # the Nyquist column of an even length
@@ -89,7 +113,7 @@ def _half_spectrum_power(spectrum, weights, columns):
     return sums
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _add(first, second, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -97,7 +121,7 @@ def _add(first, second, out):
             out[row, column] = first[row, column] + second[row, column]
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _multiply(field, mask, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -105,7 +129,7 @@ def _multiply(field, mask, out):
             out[row, column] = field[row, column] * mask[row, column]
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _heavy_ball(momentum, force, alpha, beta):
     rows, columns = momentum.shape
     for row in prange(rows):
@@ -113,7 +137,7 @@ def _heavy_ball(momentum, force, alpha, beta):
             momentum[row, column] = beta * momentum[row, column] + alpha * force[row, column]
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _wall_forces(gap, demand, offset, release, free, force):
     rows, columns = gap.shape
     sums = np.zeros(rows)
@@ -130,7 +154,7 @@ def _wall_forces(gap, demand, offset, release, free, force):
     return sums
 
 
-@njit(parallel=True, fastmath=_FLAGS, cache=True)
+@_compiled
 def _wall_move(gap, velocity, momentum, force, free):
     rows, columns = gap.shape
     sums = np.zeros((rows, 3))
@@ -168,10 +192,12 @@ class NumbaBackend(ScipyBackend):
         wanted = cores + 1 + self.workers if self.workers < 0 else self.workers
         self.threads = max(1, min(wanted, numba.config.NUMBA_NUM_THREADS))
 
-    def _call(self, kernel, *arguments):
+    def _call(self, kernel: _Pass, *arguments):
+        if self.threads == 1 or arguments[0].size < PARALLEL_NODES:
+            return kernel.serial(*arguments)
         with _LOCK:
             numba.set_num_threads(self.threads)
-            return kernel(*arguments)
+            return kernel.parallel(*arguments)
 
     def _sum(self, kernel, *arguments):
         """The kernel's per-row sums added up in order, outside the parallel region (deterministic)."""

@@ -13,6 +13,7 @@ import pytest
 
 pytest.importorskip("numba")
 
+import bem.backend_numba  # noqa: E402
 from bem.backend import DEFAULT_BACKEND, ScipyBackend, get_backend  # noqa: E402
 from bem.backend_numba import NumbaBackend  # noqa: E402
 from bem.interactions import LennardJonesWall  # noqa: E402
@@ -33,8 +34,10 @@ def _fields(dtype, seed=0):
     return [rng.standard_normal(SHAPE).astype(dtype) for _ in range(4)]
 
 
-@pytest.fixture(params=[1, 2], ids=["1 thread", "2 threads"])
-def compiled(request):
+@pytest.fixture(params=[1, 2], ids=["serial", "parallel"])
+def compiled(request, monkeypatch):
+    if request.param == 2:  # the parallel build even on the small test grids
+        monkeypatch.setattr(bem.backend_numba, "PARALLEL_NODES", 0)
     return NumbaBackend(workers=request.param)
 
 
@@ -131,7 +134,8 @@ def test_wall_move_stops_free_nodes_at_the_wall(compiled, dtype):
         np.testing.assert_array_equal(field, expected)
 
 
-def test_sums_do_not_depend_on_the_thread_count():
+def test_sums_do_not_depend_on_the_thread_count(monkeypatch):
+    monkeypatch.setattr(bem.backend_numba, "PARALLEL_NODES", 0)  # the parallel build even on this small grid
     first, second = (field.astype(float) for field in _fields(np.float64, seed=5)[:2])
     sums = []
     for workers in (1, 2, -1):
@@ -178,8 +182,11 @@ SOLVES = {
 }
 
 
+@pytest.mark.parametrize("build", ["serial", "parallel"])
 @pytest.mark.parametrize("case", list(SOLVES))
-def test_a_solve_under_the_numba_backend_gives_the_scipy_state(case):
+def test_a_solve_under_the_numba_backend_gives_the_scipy_state(case, build, monkeypatch):
+    if build == "parallel":
+        monkeypatch.setattr(bem.backend_numba, "PARALLEL_NODES", 0)
     options, control = SOLVES[case]
     surface = random_surface(PSD, 64, CELL, rng=11)
     states = []
