@@ -16,59 +16,27 @@ within a row (vectorised sums) but not the assumption of finite values: a NaN or
 field still reaches the sums, where the solver detects it.
 
 The kernels compile on first use (a few seconds, cached on disk next to this file when it is
-writable).  Each call runs on as many cores as the backend's ``workers`` names.  numba's
-threading layer is set to ``"workqueue"`` unless the environment names one
-(``NUMBA_THREADING_LAYER``): the OpenMP layer, numba's first choice where no TBB is installed,
-keeps its workers spinning after each pass, and the FFT threads that follow then ran 30-40 %
-slower (measured on a 2048^2 solve on two cores: 7.2 s of transforms against 4.9 s).  The
-workqueue layer does not accept concurrent launches from several Python threads (a thread-pool
-ensemble), so the parallel calls are serialised by a lock.  Each pass is also compiled serially,
-for one thread and for grids below ``PARALLEL_NODES`` nodes.
+writable) through :mod:`bem.compiled`, which also says why numba's threading layer is
+``"workqueue"`` and how concurrent calls are serialised.  Each pass runs serially for one thread
+and on grids below ``PARALLEL_NODES`` nodes, else in parallel over the grid rows on as many cores
+as the backend's ``workers`` names.
 """
 from __future__ import annotations
 
-import os
-import threading
-import types
-from typing import NamedTuple
-
-import numba
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from .backend import ScipyBackend
+from .compiled import CompiledPass, compile_pass, cores, run
 
-__all__ = ["NumbaBackend"]
-
-if "NUMBA_THREADING_LAYER" not in os.environ:
-    numba.config.THREADING_LAYER = "workqueue"
-
-_FLAGS = {"nsz", "arcp", "contract", "reassoc"}  # no "nnan"/"ninf": non-finite values must propagate
-_LOCK = threading.Lock()
+__all__ = ["NumbaBackend", "PARALLEL_NODES"]
 
 PARALLEL_NODES = 1 << 17
 """Grids of fewer nodes run the serial build of a pass: on them the start of a parallel region
 costs more than the sweep (measured at 256^2: the parallel passes made the solve 1.26x slower than
 numpy's, the serial ones not)."""
 
-
-class _Pass(NamedTuple):
-    """One pass compiled twice: serially, and in parallel over the grid rows."""
-
-    serial: object
-    parallel: object
-
-
-def _compiled(function) -> _Pass:
-    """Compile ``function`` (its outer loop a ``prange`` over rows) both ways; the serial build under
-    its own qualified name, so that numba's disk cache keeps the two apart."""
-    serial = types.FunctionType(function.__code__, function.__globals__, function.__name__ + "_serial")
-    serial.__qualname__ = function.__qualname__ + "_serial"
-    return _Pass(njit(fastmath=_FLAGS, cache=True)(serial),
-                 njit(parallel=True, fastmath=_FLAGS, cache=True)(function))
-
-
-@_compiled
+@compile_pass
 def _difference_sumsq(first, second, out):
     rows, columns = out.shape
     sums = np.zeros(rows)
@@ -82,7 +50,7 @@ def _difference_sumsq(first, second, out):
     return sums
 
 
-@_compiled
+@compile_pass
 def _scale(spectrum, weights):
     rows, columns = spectrum.shape
     sums = np.zeros(rows)
@@ -97,7 +65,7 @@ def _scale(spectrum, weights):
     return sums
 
 
-@_compiled
+@compile_pass
 def _half_spectrum_power(spectrum, weights, columns):
     rows, half = spectrum.shape
     last_single = half - 1 if columns % 2 == 0 else -1  # the Nyquist column of an even length
@@ -113,7 +81,7 @@ def _half_spectrum_power(spectrum, weights, columns):
     return sums
 
 
-@_compiled
+@compile_pass
 def _add(first, second, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -121,7 +89,7 @@ def _add(first, second, out):
             out[row, column] = first[row, column] + second[row, column]
 
 
-@_compiled
+@compile_pass
 def _multiply(field, mask, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -129,7 +97,7 @@ def _multiply(field, mask, out):
             out[row, column] = field[row, column] * mask[row, column]
 
 
-@_compiled
+@compile_pass
 def _heavy_ball(momentum, force, alpha, beta):
     rows, columns = momentum.shape
     for row in prange(rows):
@@ -137,7 +105,7 @@ def _heavy_ball(momentum, force, alpha, beta):
             momentum[row, column] = beta * momentum[row, column] + alpha * force[row, column]
 
 
-@_compiled
+@compile_pass
 def _wall_forces(gap, demand, offset, release, free, force):
     rows, columns = gap.shape
     sums = np.zeros(rows)
@@ -154,7 +122,7 @@ def _wall_forces(gap, demand, offset, release, free, force):
     return sums
 
 
-@_compiled
+@compile_pass
 def _wall_move(gap, velocity, momentum, force, free):
     rows, columns = gap.shape
     sums = np.zeros((rows, 3))
@@ -188,18 +156,12 @@ class NumbaBackend(ScipyBackend):
 
     def __init__(self, workers: int = -1):
         super().__init__(workers)
-        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-        wanted = cores + 1 + self.workers if self.workers < 0 else self.workers
-        self.threads = max(1, min(wanted, numba.config.NUMBA_NUM_THREADS))
+        self.threads = cores(self.workers)
 
-    def _call(self, kernel: _Pass, *arguments):
-        if self.threads == 1 or arguments[0].size < PARALLEL_NODES:
-            return kernel.serial(*arguments)
-        with _LOCK:
-            numba.set_num_threads(self.threads)
-            return kernel.parallel(*arguments)
+    def _call(self, kernel: CompiledPass, *arguments):
+        return run(kernel, self.threads, arguments[0].size >= PARALLEL_NODES, *arguments)
 
-    def _sum(self, kernel, *arguments):
+    def _sum(self, kernel: CompiledPass, *arguments):
         """The kernel's per-row sums added up in order, outside the parallel region (deterministic)."""
         return np.sum(self._call(kernel, *arguments), axis=0)
 

@@ -22,7 +22,11 @@ Theory: docs/theory.md §2.1-2.2:
 """
 from __future__ import annotations
 
+import functools
+import importlib
+import importlib.util
 import math
+import warnings
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -33,6 +37,30 @@ from .validation import finite_array, require_finite, require_positive
 
 EULER_GAMMA = 0.5772156649015329
 """Euler-Mascheroni constant (dimensionless)."""
+
+USE_COMPILED = True
+"""Use the compiled kernels of :mod:`persson.separation_numba` where numba is installed (the ``fast``
+extra).  Set False to run the numpy reference (the two agree to rounding)."""
+
+
+def compiled_kernels():
+    """:mod:`persson.separation_numba`, or None: numba not installed, failing to import (then with
+    a warning, once), or :data:`USE_COMPILED` False."""
+    return _import_compiled() if USE_COMPILED else None
+
+
+@functools.cache
+def _import_compiled():
+    if importlib.util.find_spec("numba") is None:
+        return None
+    try:
+        separation_numba = importlib.import_module("persson.separation_numba")
+    except Exception as error:  # an installed numba that does not import (e.g. built for another numpy)
+        warnings.warn(f"numba is installed but persson.separation_numba could not be imported ({error}); "
+                      f"the mean field runs its numpy kernels", RuntimeWarning, stacklevel=3)
+        return None
+    return separation_numba
+
 
 _KERNEL_LOG_X = (np.log(1e-14), np.log(9.0))  # I(x) tabulated on ln x in this range
 _KERNEL_POINTS = 16001
@@ -292,15 +320,19 @@ class SeparationDistribution:
             near_zero = int(np.searchsorted(u, _SERIES_REACH / float(np.max(scale)), side="right"))
             kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
             rest = kernel[near_zero:]
-            np.multiply.outer(u[near_zero:], scale, out=rest)
-            mirror = rest + shift
-            rest -= shift
-            for z in (rest, mirror):
-                np.square(z, out=z)
-                np.minimum(z, _EXPONENT_CAP, out=z)
-                np.negative(z, out=z)
-                np.exp(z, out=z)
-            rest += mirror
+            compiled = compiled_kernels()
+            if compiled is not None:  # the same values in one sweep on the cores (persson.separation_numba)
+                compiled.folded_gaussian_kernel(u[near_zero:], scale, shift, _EXPONENT_CAP, rest)
+            else:
+                np.multiply.outer(u[near_zero:], scale, out=rest)
+                mirror = rest + shift
+                rest -= shift
+                for z in (rest, mirror):
+                    np.square(z, out=z)
+                    np.minimum(z, _EXPONENT_CAP, out=z)
+                    np.negative(z, out=z)
+                    np.exp(z, out=z)
+                rest += mirror
             nodes.append(u)
             weights.append(base * (kernel @ (mass / (base @ kernel))))
         if not nodes:  # full contact: no area out of contact
@@ -425,7 +457,13 @@ class SeparationGrid:
         # the kernel's table position of ln x = ln(p / 2) - ln t, term by term
         start = self.kernel.position(np.log(0.5 * pressures))
         counts = terms.row_counts[rows]
-        if rows.size == 1 and rows[0] == 0:
+        compiled = compiled_kernels()
+        if compiled is not None:  # the same sums in one sweep on the cores (persson.separation_numba)
+            kernel = self.kernel
+            result = compiled.separation_row_sums(rows, start, terms.row_first, terms.row_counts, terms.offset,
+                                                  terms.coefficient, kernel._values, -kernel.gamma,
+                                                  kernel.small_x_constant, kernel._inverse_step, kernel._log_x[0])
+        elif rows.size == 1 and rows[0] == 0:
             select = terms.row_zero
             values = self.kernel.of_position(start[0] + terms.offset[select])
             result = np.array([np.dot(terms.coefficient[select], values)])
