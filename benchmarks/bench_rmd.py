@@ -105,7 +105,8 @@ def tamaas_row(surface, solid, pressure) -> dict:
         return {}
     model = tamaas.ModelFactory.createModel(tamaas.model_type.basic_2d, list(surface.size), list(surface.shape))
     model.E, model.nu = solid.reduced_modulus, 0.0  # tamaas' E* = E / (1 - nu^2)
-    solver = tamaas.PolonskyKeerRey(model, np.ascontiguousarray(surface.heights), TOLERANCE)
+    heights = np.array(surface.heights, dtype=float)  # a writeable copy, kept alive while tamaas holds it
+    solver = tamaas.PolonskyKeerRey(model, heights, TOLERANCE)
     solver.max_iter = 10000
     start = time.perf_counter()
     solver.solve(pressure)
