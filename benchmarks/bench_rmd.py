@@ -112,7 +112,8 @@ def tamaas_row(surface, solid, pressure) -> dict:
     solver.solve(pressure)
     seconds = time.perf_counter() - start
     traction = np.asarray(model.traction, dtype=float)
-    return {"tamaas_seconds": seconds, "tamaas_area_fraction": float(np.mean(traction > 0))}
+    return {"tamaas_seconds": seconds, "tamaas_area_fraction": float(np.mean(traction > 0)),
+            "tamaas_version": str(getattr(tamaas, "__version__", "unknown"))}
 
 
 def make_problem(n: int):

@@ -368,6 +368,19 @@ def precision_row(root: Path) -> Row:
     return Row(check, "; ".join(parts), ", ".join(citations))
 
 
+def tamaas_row(root: Path) -> Row:
+    check = "RMD hard wall vs tamaas' Polonsky–Keer–Rey (same surface, load and tolerance, same run)"
+    found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
+             for row in rows if "tamaas_seconds" in row]
+    if not found:
+        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]) + " with tamaas installed", NO_SOURCE)
+    parts = [f"{_size(row['n'])}: {_number(row['tamaas_seconds'] / row['seconds'], 3)}× faster than tamaas "
+             f"{row.get('tamaas_version', '')}".rstrip() + f", {_area_difference(row['area_fraction'] - row['tamaas_area_fraction'])}"
+             for _, row in found]
+    citations = sorted({source.citation() for source, _ in found})
+    return Row(check, "; ".join(parts), ", ".join(citations))
+
+
 def compiled_passes_row(root: Path) -> Row:
     check = "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve"
     found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
@@ -394,6 +407,7 @@ ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
     lambda root: rmd_large_row(root, "rmd_8192", "RMD hard wall, largest grid (same surface family, mixed precision)"),
     precision_row,
     compiled_passes_row,
+    tamaas_row,
 )
 
 
