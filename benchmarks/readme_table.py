@@ -355,43 +355,42 @@ def rmd_large_row(root: Path, name: str, check: str) -> Row:
     return Row(check, "; ".join(parts) + f" ({source.machine()})", source.citation())
 
 
-def precision_row(root: Path) -> Row:
-    check = "mixed vs double precision RMD (same surface and load)"
+def _comparison_row(root: Path, check: str, key: str, describe: Callable[[Mapping[str, Any]], str],
+                    missing: str = "") -> Row:
+    """A row over the RMD records' rows that hold ``key``: ``"N²: describe(row)"`` for each, joined."""
     found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
-             for row in rows if "double_seconds" in row]
+             for row in rows if key in row]
     if not found:
-        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]), NO_SOURCE)
-    parts = [f"{_size(row['n'])}: pressure fields within {_sci(row['double_pressure_difference'])} (relative L2), "
-             f"{row['steps']} / {row['double_steps']} steps, solve {_number(row['double_seconds'] / row['seconds'], 3)}× "
-             f"faster" for _, row in found]
+        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]) + missing, NO_SOURCE)
     citations = sorted({source.citation() for source, _ in found})
-    return Row(check, "; ".join(parts), ", ".join(citations))
+    return Row(check, "; ".join(f"{_size(row['n'])}: {describe(row)}" for _, row in found), ", ".join(citations))
+
+
+def precision_row(root: Path) -> Row:
+    return _comparison_row(
+        root, "mixed vs double precision RMD (same surface and load)", "double_seconds",
+        lambda row: (f"pressure fields within {_sci(row['double_pressure_difference'])} (relative L2), "
+                     f"{row['steps']} / {row['double_steps']} steps, solve "
+                     f"{_number(row['double_seconds'] / row['seconds'], 3)}× faster"))
 
 
 def tamaas_row(root: Path) -> Row:
-    check = "RMD hard wall vs tamaas' Polonsky–Keer–Rey (same surface, load and tolerance, same run)"
-    found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
-             for row in rows if "tamaas_seconds" in row]
-    if not found:
-        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]) + " with tamaas installed", NO_SOURCE)
-    parts = [f"{_size(row['n'])}: {_number(row['tamaas_seconds'] / row['seconds'], 3)}× faster than tamaas "
-             f"{row.get('tamaas_version', '')}".rstrip() + f", {_area_difference(row['area_fraction'] - row['tamaas_area_fraction'])}"
-             for _, row in found]
-    citations = sorted({source.citation() for source, _ in found})
-    return Row(check, "; ".join(parts), ", ".join(citations))
+    return _comparison_row(
+        root, "RMD hard wall vs tamaas' Polonsky–Keer–Rey (same surface, load and tolerance, same run)",
+        "tamaas_seconds",
+        lambda row: (f"{_number(row['tamaas_seconds'] / row['seconds'], 3)}× faster than tamaas "
+                     f"{row.get('tamaas_version', '')}".rstrip()
+                     + f", {_area_difference(row['area_fraction'] - row['tamaas_area_fraction'])}"),
+        missing=" with tamaas installed")
 
 
 def compiled_passes_row(root: Path) -> Row:
-    check = "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve"
-    found = [(source, row) for name in RMD_COMMANDS for source, rows in [_rmd_rows(root, name)]
-             for row in rows if "numpy_passes_seconds" in row]
-    if not found:
-        return Row(check, _not_recorded(RMD_COMMANDS["rmd"]), NO_SOURCE)
-    parts = [f"{_size(row['n'])}: {_number(row['numpy_passes_seconds'] / row['seconds'], 3)}× faster, "
-             f"{_number(row['step_cost_pairs'])} against {_number(row['numpy_passes_step_cost_pairs'])} pairs per step, "
-             f"{row['steps']} / {row['numpy_passes_steps']} steps" for _, row in found]
-    citations = sorted({source.citation() for source, _ in found})
-    return Row(check, "; ".join(parts), ", ".join(citations))
+    return _comparison_row(
+        root, "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve",
+        "numpy_passes_seconds",
+        lambda row: (f"{_number(row['numpy_passes_seconds'] / row['seconds'], 3)}× faster, "
+                     f"{_number(row['step_cost_pairs'])} against {_number(row['numpy_passes_step_cost_pairs'])} "
+                     f"pairs per step, {row['steps']} / {row['numpy_passes_steps']} steps"))
 
 
 ROW_BUILDERS: tuple[Callable[[Path], Row], ...] = (
