@@ -90,6 +90,11 @@ def _ratio(value: float) -> str:
     return f"{value:.2f}"
 
 
+def _speed_ratio(ratio: float) -> str:
+    """``ratio`` (reference time over ours) as "R× faster", or "R× slower" below 1."""
+    return f"{_number(ratio, 3)}× faster" if ratio >= 1 else f"{_number(1.0 / ratio, 3)}× slower"
+
+
 def _percent(value: float, digits: int = 2) -> str:
     return f"{_number(100.0 * value, digits)} %"
 
@@ -371,14 +376,14 @@ def precision_row(root: Path) -> Row:
         root, "mixed vs double precision RMD (same surface and load)", "double_seconds",
         lambda row: (f"pressure fields within {_sci(row['double_pressure_difference'])} (relative L2), "
                      f"{row['steps']} / {row['double_steps']} steps, solve "
-                     f"{_number(row['double_seconds'] / row['seconds'], 3)}× faster"))
+                     f"{_speed_ratio(row['double_seconds'] / row['seconds'])}"))
 
 
 def tamaas_row(root: Path) -> Row:
     return _comparison_row(
         root, "RMD hard wall vs tamaas' Polonsky–Keer–Rey (same surface, load and tolerance, same run)",
         "tamaas_seconds",
-        lambda row: (f"{_number(row['tamaas_seconds'] / row['seconds'], 3)}× faster than tamaas "
+        lambda row: (f"{_speed_ratio(row['tamaas_seconds'] / row['seconds'])} than tamaas "
                      f"{row.get('tamaas_version', '')}".rstrip()
                      + f", {_area_difference(row['area_fraction'] - row['tamaas_area_fraction'])}"),
         missing=" with tamaas installed")
@@ -388,7 +393,7 @@ def compiled_passes_row(root: Path) -> Row:
     return _comparison_row(
         root, "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve",
         "numpy_passes_seconds",
-        lambda row: (f"{_number(row['numpy_passes_seconds'] / row['seconds'], 3)}× faster, "
+        lambda row: (f"{_speed_ratio(row['numpy_passes_seconds'] / row['seconds'])}, "
                      f"{_number(row['step_cost_pairs'])} against {_number(row['numpy_passes_step_cost_pairs'])} "
                      f"pairs per step, {row['steps']} / {row['numpy_passes_steps']} steps"))
 

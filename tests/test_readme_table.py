@@ -218,3 +218,10 @@ def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empt
     (1.2e-4, 2, "1.2e-4"), (3.0e-4, 2, "3e-4"), (-7.1e-4, 2, "-7.1e-4")])  # below 1e-3 but above 1e-5: Python's g keeps no exponent
 def test_number_formatting(value, digits, text):
     assert readme_table._number(value, digits) == text
+
+
+def test_speed_ratios_below_one_read_as_slower():
+    from benchmarks.readme_table import _speed_ratio
+
+    assert _speed_ratio(54.0) == "54× faster" and _speed_ratio(1.234) == "1.23× faster"
+    assert _speed_ratio(0.5) == "2× slower"
