@@ -656,7 +656,7 @@ class RMDSolver:
                 entered = rule.settle(gap, momentum, velocity, evaluation, demand)
                 previous = (backend.vdot(velocity, force), backend.vdot(velocity, momentum))
             else:  # the rule's fused move: stopped nodes and the dot products after it
-                entered, *previous = moved
+                entered, previous = moved[0], moved[1:]
         return _Relaxed(gap, np.array(demand), external, history, converged, balance, spectral_bound.bound,
                         spectral_bound.restarts)
 

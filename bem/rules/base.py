@@ -81,6 +81,12 @@ class ContactRule(Protocol):
         return the number of free nodes stopped (they enter contact), the solver's measure of
         how much the contact set still changes (a rule that returns None is taken as settled:
         the spectral bound may decay from the first step, as before this count existed).
+    move(gap, velocity, momentum, evaluation) -> (int, float, float) or None
+        Optional.  Under load control (the mean mode free) the solver asks for the whole move in
+        one call: ``gap += velocity``, then :meth:`settle`, and the dot products ``<v, f>`` and
+        ``<v, pi>`` after it, returned with the number of nodes stopped (the hard wall's fused
+        pass, :meth:`bem.backend.ArrayBackend.wall_move`).  A rule without it, or returning None,
+        is moved step by step.
     separation(gap) -> numpy.ndarray
         The physical separation ``u`` (m, >= 0) of a gap.
     contact_stress(gap, pressure) -> (numpy.ndarray, numpy.ndarray)
