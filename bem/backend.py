@@ -15,7 +15,8 @@ Backends are registered by name (:data:`BACKENDS`): ``"scipy"``, ``"numba"``
 (:class:`bem.backend_numba.NumbaBackend`: ``scipy.fft`` with those passes compiled, each one
 sweep over the grid on all the cores; the default where the optional ``numba`` is installed,
 ``pip install "fingercontact[fast]"``) and ``"numpy"`` (:class:`bem.backend_numpy.NumpyBackend`,
-``numpy.fft``; the demonstration that a second backend runs every solve).  A compiled or GPU backend (CuPy, for instance) is one new file with an
+``numpy.fft``; the demonstration that a second backend runs every solve).  A compiled or GPU
+backend (CuPy, for instance) is one new file with an
 :class:`ArrayBackend` subclass overriding these methods, plus one line in ``_REGISTRY`` below
 (or a call of :func:`register_backend` from the user's code); it is then accepted by name
 wherever a ``backend`` is (``RMDSolver(surface, solid, backend="numpy")``).
@@ -30,7 +31,6 @@ import functools
 import importlib
 import importlib.util
 import numbers
-import warnings
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Callable
@@ -38,6 +38,8 @@ from typing import Callable
 import numpy as np
 from scipy import fft
 from scipy.linalg import blas
+
+from persson.optional import compiled_module
 
 __all__ = ["ArrayBackend", "BACKENDS", "DEFAULT_BACKEND", "ScipyBackend", "default_backend", "get_backend",
            "register_backend", "require_workers"]
@@ -85,7 +87,7 @@ class ArrayBackend:
         return float(np.mean(field))
 
     # --- fused passes of an RMD step: numpy reference, one pass per operation (the compiled
-    # versions of bem.passes_numba do each in one sweep; the tests compare the two)
+    # versions of bem.backend_numba do each in one sweep; the tests compare the two)
 
     def difference_sumsq(self, first: np.ndarray, second: np.ndarray, out: np.ndarray) -> float:
         """``out = first - second`` (rounded to the dtype of ``out``); returns ``sum(out**2)``."""
@@ -196,14 +198,9 @@ def default_backend(workers: int = -1) -> ArrayBackend:
 @functools.cache
 def _default_name() -> str:
     """:data:`DEFAULT_BACKEND`, or ``"scipy"`` (with a warning, once) where numba is installed but fails to import."""
-    if DEFAULT_BACKEND == "numba":
-        try:
-            importlib.import_module("bem.backend_numba")
-        except Exception as error:  # an installed numba that does not import (e.g. built for another numpy)
-            warnings.warn(f"numba is installed but bem.backend_numba could not be imported ({error}); "
-                          f"the BEM solver uses the scipy backend (its elementwise passes in numpy)",
-                          RuntimeWarning, stacklevel=3)
-            return "scipy"
+    if DEFAULT_BACKEND == "numba" and compiled_module(
+            "bem.backend_numba", "the BEM solver uses the scipy backend (its elementwise passes in numpy)") is None:
+        return "scipy"
     return DEFAULT_BACKEND
 
 

@@ -23,16 +23,14 @@ Theory: docs/theory.md §2.1-2.2:
 from __future__ import annotations
 
 import functools
-import importlib
-import importlib.util
 import math
-import warnings
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 from scipy.special import erf, erfc, exp1
 
+from .optional import compiled_module
 from .validation import finite_array, require_finite, require_positive
 
 EULER_GAMMA = 0.5772156649015329
@@ -51,15 +49,7 @@ def compiled_kernels():
 
 @functools.cache
 def _import_compiled():
-    if importlib.util.find_spec("numba") is None:
-        return None
-    try:
-        separation_numba = importlib.import_module("persson.separation_numba")
-    except Exception as error:  # an installed numba that does not import (e.g. built for another numpy)
-        warnings.warn(f"numba is installed but persson.separation_numba could not be imported ({error}); "
-                      f"the mean field runs its numpy kernels", RuntimeWarning, stacklevel=3)
-        return None
-    return separation_numba
+    return compiled_module("persson.separation_numba", "the mean field runs its numpy kernels")
 
 
 _KERNEL_LOG_X = (np.log(1e-14), np.log(9.0))  # I(x) tabulated on ln x in this range
@@ -321,7 +311,7 @@ class SeparationDistribution:
             kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
             rest = kernel[near_zero:]
             compiled = compiled_kernels()
-            if compiled is not None:  # the same values in one sweep on the cores (persson.separation_numba)
+            if compiled is not None:  # the same values in one compiled loop (persson.separation_numba)
                 compiled.folded_gaussian_kernel(u[near_zero:], scale, shift, _EXPONENT_CAP, rest)
             else:
                 np.multiply.outer(u[near_zero:], scale, out=rest)
@@ -458,7 +448,7 @@ class SeparationGrid:
         start = self.kernel.position(np.log(0.5 * pressures))
         counts = terms.row_counts[rows]
         compiled = compiled_kernels()
-        if compiled is not None:  # the same sums in one sweep on the cores (persson.separation_numba)
+        if compiled is not None:  # the same sums in one compiled loop (persson.separation_numba)
             kernel = self.kernel
             result = compiled.separation_row_sums(rows, start, terms.row_first, terms.row_counts, terms.offset,
                                                   terms.coefficient, kernel._values, -kernel.gamma,
