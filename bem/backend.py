@@ -30,7 +30,6 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.util
-import numbers
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Callable
@@ -40,16 +39,10 @@ from scipy import fft
 from scipy.linalg import blas
 
 from persson.optional import compiled_module
+from persson.threads import require_workers
 
 __all__ = ["ArrayBackend", "BACKENDS", "DEFAULT_BACKEND", "ScipyBackend", "default_backend", "get_backend",
            "register_backend", "require_workers"]
-
-
-def require_workers(workers) -> int:
-    """``workers`` as an int, checked: a nonzero integer FFT thread count (negative: all cores)."""
-    if not isinstance(workers, numbers.Integral) or isinstance(workers, bool) or workers == 0:
-        raise ValueError(f"workers must be a nonzero int (negative: all cores), got {workers!r}")
-    return int(workers)
 
 
 class ArrayBackend:

@@ -21,6 +21,8 @@ from typing import Callable, NamedTuple
 import numba
 from numba import njit
 
+from persson.threads import thread_count
+
 __all__ = ["CompiledPass", "FAST_MATH", "compile_pass", "cores", "run"]
 
 if "NUMBA_THREADING_LAYER" not in os.environ:
@@ -52,9 +54,7 @@ def compile_pass(function: Callable) -> CompiledPass:
 def cores(workers: int) -> int:
     """Threads for ``workers`` in scipy's convention (negative counts back from the cores this
     process may use, -1: all of them), at most numba's ``NUMBA_NUM_THREADS``."""
-    available = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    wanted = available + 1 + workers if workers < 0 else workers
-    return max(1, min(wanted, numba.config.NUMBA_NUM_THREADS))
+    return min(thread_count(workers), numba.config.NUMBA_NUM_THREADS)
 
 
 def run(kernel: CompiledPass, threads: int, parallel: bool, *arguments):

@@ -7,26 +7,19 @@ processes, or on a Dask cluster via ``distributed.Client.get_executor()``).
 """
 from __future__ import annotations
 
-import os
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from persson.threads import usable_cores
 from persson.validation import require_positive
 
 from .solver import RMDSolver
 from .surface import random_surface
 
 __all__ = ["RandomContactTask", "RealisationSummary", "run_ensemble"]
-
-
-def _available_cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
 
 
 def run_ensemble(task: Callable[[Any], Any], seeds: Iterable, executor: Executor | None = None) -> list:
@@ -60,7 +53,7 @@ def run_ensemble(task: Callable[[Any], Any], seeds: Iterable, executor: Executor
         if not isinstance(executor, Executor):
             raise ValueError(f"executor must be a concurrent.futures.Executor or None, got {executor!r}")
         return list(executor.map(task, seeds))
-    with ProcessPoolExecutor(max_workers=min(len(seeds), _available_cores())) as pool:
+    with ProcessPoolExecutor(max_workers=min(len(seeds), usable_cores())) as pool:
         return list(pool.map(task, seeds))
 
 

@@ -22,6 +22,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -33,6 +34,7 @@ if __package__ in (None, ""):  # run as a script (python benchmarks/bench_meanfi
 import persson  # noqa: E402
 from benchmarks.records import command_line, write_record  # noqa: E402
 from persson import presets  # noqa: E402
+from persson.threads import thread_count  # noqa: E402
 
 REFERENCE_COMMIT = "fb3aeb44f42497d2c5e7c14ffd57e3893c94b7fd"
 """The mean field before the third speed-up (issue 16, item 3): the code this benchmark calls "old".
@@ -66,12 +68,15 @@ def _timed(function) -> tuple[float, float, object]:
 
 
 def _counting_states(mean_field) -> list:
-    """Count the mean-field states (one per pressure at which ``<sigma_adh>`` is needed)."""
+    """Count the mean-field states (one per pressure at which ``<sigma_adh>`` is needed; the new
+    sweep evaluates them on several threads, hence the lock)."""
     calls = [0]
     state = mean_field._state
+    lock = threading.Lock()
 
     def counted(pressure):
-        calls[0] += 1
+        with lock:
+            calls[0] += 1
         return state(pressure)
 
     object.__setattr__(mean_field, "_state", counted)
@@ -118,8 +123,9 @@ def old_and_new(reference, repeats: int = 3) -> dict:
     load_start = os.getloadavg()
     defaults = persson.MeanField(presets.calibrated_psd(), presets.finger_skin())
     print(f"\nold ({REFERENCE_COMMIT[:7]}) and new, calibrated spectrum on the layered skin, 100 V ac, "
-          f"default MeanField ({defaults.q_points} q nodes, scan step {defaults.scan_step:g}); fastest of "
-          f"{repeats}, load average at start " + " ".join(f"{x:.2f}" for x in load_start))
+          f"default MeanField ({defaults.q_points} q nodes, scan step {defaults.scan_step:g}); the new sweep "
+          f"on {thread_count(-1)} threads (the old one has one); fastest of {repeats}, load average at start "
+          + " ".join(f"{x:.2f}" for x in load_start))
     setups = {}
     for label, package in (("old", reference), ("new", persson)):
         mf = package.MeanField(package.presets.calibrated_psd(), package.presets.finger_skin())
@@ -160,6 +166,7 @@ def old_and_new(reference, repeats: int = 3) -> dict:
           f"sweep {sweep_difference:.1e}, branch counts equal: {branch_counts_equal}")
     return {"reference_commit": REFERENCE_COMMIT, "repeats": repeats, "voltage_v": 100.0,
             "q_points": defaults.q_points, "scan_step": defaults.scan_step, "sweep_pressures": len(pressures),
+            "sweep_threads": thread_count(-1),
             "load_average_start": list(load_start), "load_average_end": list(load_end), **timings,
             "solve_difference": solve_difference, "sweep_difference": sweep_difference,
             "branch_counts_equal": branch_counts_equal}

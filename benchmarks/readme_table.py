@@ -283,6 +283,7 @@ def meanfield_row(root: Path) -> Row:
     r = source.results["old_and_new"]
     old, new = r["old"], r["new"]
     volts = _number(r["voltage_v"], 3)
+    threads = f" on {r['sweep_threads']} threads" if "sweep_threads" in r else ""  # records before the threaded sweep
     return Row(f"mean-field solve with electroadhesion ({volts} V, {r['q_points']} q nodes); "
                f"{r['sweep_pressures']}-pressure sweep at {volts} V",
                f"against the code of {r['reference_commit'][:7]} in the same run: solve "
@@ -292,7 +293,7 @@ def meanfield_row(root: Path) -> Row:
                f"({_number(old['sweep_cpu_s'] / new['sweep_cpu_s'])}× CPU; {new['sweep_states']} states against "
                f"{old['sweep_states']}); results equal to {_sci(r['solve_difference'])} (solve) and "
                f"{_sci(r['sweep_difference'])} (sweep); on this machine solve {_number(new['solve_wall_s'] * 1e3)} ms, "
-               f"sweep {_number(new['sweep_wall_s'])} s wall, fastest of {r['repeats']} ({source.machine()})",
+               f"sweep {_number(new['sweep_wall_s'])} s wall{threads}, fastest of {r['repeats']} ({source.machine()})",
                source.citation())
 
 

@@ -42,6 +42,7 @@ import pandas as pd
 import persson
 from matplotlib.figure import Figure
 from persson.provenance import build_info
+from persson.threads import usable_cores
 from tqdm.auto import tqdm
 
 from .cache import CacheEntryError, DataCache, check_figure_data, parameter_hash, write_data_csv
@@ -281,13 +282,6 @@ def lock_output(config: RunConfig) -> Iterator[None]:
         yield
     finally:
         os.close(descriptor)  # releases the lock
-
-
-def usable_cores() -> int:
-    """The number of CPU cores this process may run on (its affinity mask where the OS has one)."""
-    if hasattr(os, "sched_getaffinity"):
-        return len(os.sched_getaffinity(0))
-    return os.cpu_count() or 1
 
 
 def make_figures(ids: Sequence[str] | None = None, config: RunConfig | None = None,

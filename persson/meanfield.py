@@ -51,6 +51,7 @@ from .contact import (
 )
 from .corrections import Correction
 from .separation import SeparationDistribution, SeparationGrid
+from .threads import require_workers, thread_map
 
 ROUTES = ("stress-averaged", "area-averaged")
 """Time-averaging routes of the frequency dependence (docs/theory.md §3.4): ``"stress-averaged"``
@@ -760,12 +761,13 @@ class MeanField:
                              elastic=np.asarray(areas.elastic), plastic=np.asarray(areas.plastic),
                              distribution=self._grid.distribution(area, pressure))
 
-    def _adhesive_tables(self, lower: float, laws, span: float = 0.0) -> list:
+    def _adhesive_tables(self, lower: float, laws, span: float = 0.0, workers: int = -1) -> list:
         """``<sigma_adh>(p)`` of each of ``laws`` on one scan of ``[lower, lower + span + max sup sigma]`` (Pa).
 
         The mean-field state at a pressure (areas, ``P_u`` and its quadrature) does not depend on
         the law, so one scan serves a whole sweep (pressures, voltages, frequencies and drive
-        phases): each scan point is solved once and every law is integrated against it.
+        phases): each scan point is solved once, on ``workers`` threads
+        (:func:`persson.threads.thread_map`), and every law is integrated against it.
 
         Returns
         -------
@@ -779,7 +781,7 @@ class MeanField:
         if not upper > lower + span:
             return [None] * len(laws)
         scan = log_scan(lower, upper, self.scan_step)
-        stresses = np.column_stack([self._state(p).adhesive_stresses(laws) for p in scan])
+        stresses = np.column_stack(thread_map(lambda p: self._state(p).adhesive_stresses(laws), scan, workers))
         return [(scan, row) for row in stresses]
 
     def _ceiling(self) -> float:
@@ -901,12 +903,13 @@ class MeanField:
             separation_distribution=state.distribution)
 
     # --- sweeps ---------------------------------------------------------------------------------
-    def sweep(self, pressures: Sequence[float], electroadhesion=None) -> pd.DataFrame:
+    def sweep(self, pressures: Sequence[float], electroadhesion=None, *, workers: int = -1) -> pd.DataFrame:
         """:meth:`solve` for each nominal pressure (Pa); one row per pressure (default branch).
 
         With electroadhesion, ``<sigma_adh>(p)`` is scanned once on the union of the pressure ranges
         (it does not depend on ``p0``), so a sweep costs about one scan plus a root refinement per
-        pressure.
+        pressure.  The scan points and the pressures are independent and run on ``workers``
+        threads; the results do not depend on their number.
 
         Parameters
         ----------
@@ -915,6 +918,9 @@ class MeanField:
             an empty table.
         electroadhesion : object, optional
             As in :meth:`solve`.
+        workers : int
+            Threads (scipy's convention: default -1, all usable cores; 1 runs in the calling
+            thread).
 
         Returns
         -------
@@ -926,6 +932,7 @@ class MeanField:
         pressures = vector("pressures", pressures, "Pa")
         for pressure in pressures:
             self._check_pressure("pressures", pressure)
+        require_workers(workers)
         table = None
         if electroadhesion is not None:
             check_law(electroadhesion)
@@ -933,12 +940,12 @@ class MeanField:
                 self._check_attraction(float(np.max(pressures)), electroadhesion)
                 # <sigma_adh>(p) does not depend on p0: scan it once over the whole range
                 table = self._adhesive_tables(float(np.min(pressures)), [electroadhesion],
-                                              span=float(np.ptp(pressures)))[0]
-        rows = [_summary(self._solve(float(p), electroadhesion, table)) for p in pressures]
+                                              span=float(np.ptp(pressures)), workers=workers)[0]
+        rows = thread_map(lambda p: _summary(self._solve(float(p), electroadhesion, table)), pressures, workers)
         return pd.DataFrame(rows, columns=list(SWEEP_COLUMNS))
 
     def voltage_sweep(self, pressure: float, voltages: Sequence[float], electroadhesion,
-                      all_branches: bool = False) -> pd.DataFrame:
+                      all_branches: bool = False, *, workers: int = -1) -> pd.DataFrame:
         """:meth:`solve` at nominal ``pressure`` (Pa) for each voltage (V) of ``electroadhesion``.
 
         Parameters
@@ -953,6 +960,8 @@ class MeanField:
         all_branches : bool
             False: one row per voltage (the default branch) with ``branch_count``.  True: one row
             per branch with ``branch_index`` (0 = default), ``stable`` and ``is_default``.
+        workers : int
+            Threads for the scan and the voltages, as in :meth:`sweep`.
 
         Returns
         -------
@@ -964,18 +973,22 @@ class MeanField:
         voltages = vector("voltages", voltages, "V")
         check_law(electroadhesion, methods=("stress", "with_voltage"))
         all_branches = require_bool("all_branches", all_branches)
+        require_workers(workers)
         columns = list(BRANCH_COLUMNS) if all_branches else ["voltage_v", *SWEEP_COLUMNS]
         if voltages.size == 0:
             return pd.DataFrame([], columns=columns)
         top = electroadhesion.with_voltage(float(np.max(np.abs(voltages))))  # the strongest law
         check_law(top)
         self._check_attraction(pressure, top)
-        table = self._voltage_table(pressure, voltages, electroadhesion)
-        rows = []
-        for voltage in voltages:
+        table = self._voltage_table(pressure, voltages, electroadhesion, workers)
+
+        def solve_at(voltage):
             law = electroadhesion.with_voltage(float(voltage))
             scaled = None if table is None else (table[0], table[1] * (voltage / table[2]) ** 2)
-            solution = self._solve(pressure, law, scaled)
+            return self._solve(pressure, law, scaled)
+
+        rows = []
+        for voltage, solution in zip(voltages, thread_map(solve_at, voltages, workers)):
             if not all_branches:
                 rows.append({"voltage_v": float(voltage), **_summary(solution)})
                 continue
@@ -988,7 +1001,7 @@ class MeanField:
                              "branch_index": index, "stable": branch.stable, "is_default": index == 0})
         return pd.DataFrame(rows, columns=columns)
 
-    def _voltage_table(self, pressure, voltages, electroadhesion):
+    def _voltage_table(self, pressure, voltages, electroadhesion, workers):
         """``(pressures, <sigma_adh>, V_top)`` scanned once at the largest |V|, or None.
 
         The Maxwell stress scales as ``V^2`` at every gap, so ``<sigma_adh>(p)`` at another voltage
@@ -1001,11 +1014,11 @@ class MeanField:
         half = electroadhesion.with_voltage(0.5 * top)
         if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
             return None
-        table = self._adhesive_tables(pressure, [law])[0]
+        table = self._adhesive_tables(pressure, [law], workers=workers)[0]
         return None if table is None else (*table, top)
 
     def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
-                        route: str = "stress-averaged", phases: int = 16) -> pd.DataFrame:
+                        route: str = "stress-averaged", phases: int = 16, *, workers: int = -1) -> pd.DataFrame:
         """``A_on/A_off`` against drive frequency (SI Fig. S5, docs/theory.md §3.4).
 
         ``h0(omega)`` is the complex series thickness of the electroadhesion's dielectric stack
@@ -1026,6 +1039,8 @@ class MeanField:
             averaged (the default branch at each phase).
         phases : int
             Phases per half period for the area-averaged route (>= 2).
+        workers : int
+            Threads for the scan and the solves, as in :meth:`sweep`.
 
         Returns
         -------
@@ -1037,6 +1052,7 @@ class MeanField:
         pressure = self._check_pressure("pressure", pressure)
         require_choice("route", route, ROUTES)
         phases = require_integer("phases", phases, 2)
+        require_workers(workers)
         area_averaged = route == "area-averaged"
         check_law(electroadhesion, methods=("stress", "with_frequency") + (("at_phase",) if area_averaged else ()),
                   attributes=("mode",) if area_averaged else ())
@@ -1054,10 +1070,12 @@ class MeanField:
             self._check_attraction(pressure, drive)
         laws = [[law] if route == "stress-averaged" else [law.at_phase(phase) for phase in phase_values]
                 for law in drives]
-        tables = iter(self._adhesive_tables(pressure, [law for group in laws for law in group]))  # one scan for all
+        flat = [law for group in laws for law in group]
+        tables = self._adhesive_tables(pressure, flat, workers=workers)  # one scan for all
+        solved = iter(thread_map(lambda pair: self._solve(pressure, *pair), list(zip(flat, tables)), workers))
         rows = []
         for frequency, drive, group in zip(frequencies, drives, laws):
-            solutions = [self._solve(pressure, law, next(tables)) for law in group]
+            solutions = [next(solved) for _ in group]
             area_on = float(np.mean([s.area_fraction for s in solutions]))
             h0 = complex(drive.electrical_thickness)
             rows.append({"frequency_hz": float(frequency), "area_ratio": area_on / area_off,

@@ -1,9 +1,10 @@
 """Compiled kernels of :mod:`persson.separation` (the optional ``fast`` extra: numba).
 
 The two loops that dominate a mean-field sweep with electroadhesion, each one compiled sweep in
-place of several numpy passes, on one core (on the kernels of a sweep, some 10^5 entries each,
-a parallel build was slower than the serial one: 1.47 s against 1.33 s for the sweep of
-``benchmarks/bench_meanfield.py``; and the figures run mean fields in several processes at once):
+place of several numpy passes, serial (on the kernels of a sweep, some 10^5 entries each, a
+parallel build was slower than the serial one: 1.47 s against 1.33 s for the sweep of
+``benchmarks/bench_meanfield.py``).  They release the GIL (``nogil``): the sweeps share their
+independent states among threads instead (:func:`persson.threads.thread_map`):
 
 * :func:`folded_gaussian_kernel`: the folded Gaussian kernel of the separation density's
   quadrature, ``exp(-min((a - b)^2, cap)) + exp(-min((a + b)^2, cap))`` with ``a = u scale``
@@ -53,8 +54,8 @@ def _rows(rows, start, row_first, row_counts, offset, coefficient, values, slope
         out[index] = total
 
 
-_FOLDED = njit(cache=True)(_folded)
-_ROWS = njit(cache=True)(_rows)
+_FOLDED = njit(cache=True, nogil=True)(_folded)
+_ROWS = njit(cache=True, nogil=True)(_rows)
 
 
 def folded_gaussian_kernel(u: np.ndarray, scale: np.ndarray, shift: np.ndarray, cap: float,
