@@ -23,7 +23,12 @@ wherever a ``backend`` is (``RMDSolver(surface, solid, backend="numpy")``).
 
 Transform convention (both directions unnormalised forward, ``1/N`` on the way back, as in
 ``scipy.fft`` and ``numpy.fft``): ``rfft2`` of a real ``(n0, n1)`` field has shape
-``(n0, n1 // 2 + 1)``, and the precision of the input is kept (float32 gives complex64).
+``(n0, n1 // 2 + 1)``, and the precision of the input is kept (float32 gives complex64).  Both
+transforms take an optional ``out``: the solver's steps write into work arrays of their own, so
+that a step allocates no grid-sized array.  A fresh array of more than a few MiB is new memory
+from the operating system at every step (glibc returns freed blocks above its thresholds), and
+the kernel's zero-filling of those pages cost more than a third of a 2048² step on the 2-core
+machine (10^4 page faults per step, 3.5 s of system time in a 10 s solve).
 """
 from __future__ import annotations
 
@@ -39,10 +44,43 @@ from scipy import fft
 from scipy.linalg import blas
 
 from persson.optional import compiled_module
-from persson.threads import require_workers
+from persson.threads import require_workers, thread_count
 
 __all__ = ["ArrayBackend", "BACKENDS", "DEFAULT_BACKEND", "ScipyBackend", "default_backend", "get_backend",
-           "register_backend", "require_workers"]
+           "register_backend", "require_workers", "write_into"]
+
+
+def write_into(out: np.ndarray | None, value: np.ndarray) -> np.ndarray:
+    """``value``, or ``out`` with ``value`` copied into it (for a transform without an output argument)."""
+    if out is None:
+        return value
+    np.copyto(out, value, casting="same_kind")
+    return out
+
+
+def _pocketfft_with_output():
+    """scipy's pocketfft binding, whose transforms take an output array (``scipy.fft`` has none), or None.
+
+    It is a private module of scipy (``scipy.fft._pocketfft.pypocketfft``, the functions
+    ``scipy.fft.rfft2`` and ``irfft2`` call), so it is used only after a transform on a small grid
+    agrees with ``scipy.fft``; otherwise the transforms with ``out`` copy the result of
+    ``scipy.fft`` into it.
+    """
+    try:
+        from scipy.fft._pocketfft import pypocketfft as binding
+
+        field = np.arange(12.0).reshape(3, 4) ** 2
+        spectrum = binding.r2c(field, (0, 1), True, 0, np.empty((3, 3), complex), 1)
+        back = binding.c2r(binding.c2c(spectrum.copy(), (0,), False, 2, None, 1), (1,), 4, False, 2,
+                           np.empty((3, 4)), 1)
+        if np.allclose(spectrum, fft.rfft2(field), rtol=1e-12, atol=1e-9) and np.allclose(back, field, rtol=1e-12):
+            return binding
+    except Exception:  # another scipy: another private interface
+        pass
+    return None
+
+
+_POCKETFFT = _pocketfft_with_output()
 
 
 class ArrayBackend:
@@ -55,12 +93,20 @@ class ArrayBackend:
     sweep and must give the same results to rounding, with every sum in float64.
     """
 
-    def rfft2(self, field: np.ndarray) -> np.ndarray:
-        """Half spectrum of a real 2-D field (unnormalised), in the field's precision."""
+    def rfft2(self, field: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Half spectrum of a real 2-D field (unnormalised), in the field's precision.
+
+        ``out``: a C-contiguous complex array of the half spectrum's shape and the field's
+        precision (complex64 for float32) to write into and return; None returns a new array.
+        """
         raise NotImplementedError
 
-    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-        """Real field of shape ``shape`` from its half spectrum (``1/N`` normalised); may overwrite ``spectrum``."""
+    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int], out: np.ndarray | None = None) -> np.ndarray:
+        """Real field of shape ``shape`` from its half spectrum (``1/N`` normalised); may overwrite ``spectrum``.
+
+        ``out``: a C-contiguous real array of ``shape`` in the spectrum's precision (float32 for
+        complex64) to write into and return; None returns a new array.
+        """
         raise NotImplementedError
 
     def axpy(self, target: np.ndarray, source: np.ndarray, factor: float) -> None:
@@ -168,12 +214,20 @@ class ScipyBackend(ArrayBackend):
 
     def __init__(self, workers: int = -1):
         self.workers = require_workers(workers)
+        self._threads = thread_count(self.workers)
 
-    def rfft2(self, field: np.ndarray) -> np.ndarray:
-        return fft.rfft2(field, workers=self.workers)
+    def rfft2(self, field: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        if out is None or _POCKETFFT is None:
+            return write_into(out, fft.rfft2(field, workers=self.workers))
+        return _POCKETFFT.r2c(field, (0, 1), True, 0, out, self._threads)  # what scipy.fft.rfft2 calls
 
-    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-        return fft.irfft2(spectrum, s=shape, workers=self.workers, overwrite_x=True)
+    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int], out: np.ndarray | None = None) -> np.ndarray:
+        if out is None or _POCKETFFT is None:
+            return write_into(out, fft.irfft2(spectrum, s=shape, workers=self.workers, overwrite_x=True))
+        # scipy.fft.irfft2's two passes without its work copy: the complex pass along axis 0 in
+        # place, then the real pass along axis 1 into ``out``; 1/n0 and 1/n1 make the 1/N
+        _POCKETFFT.c2c(spectrum, (0,), False, 2, spectrum, self._threads)
+        return _POCKETFFT.c2r(spectrum, (1,), int(shape[1]), False, 2, out, self._threads)
 
     def axpy(self, target: np.ndarray, source: np.ndarray, factor: float) -> None:
         """One BLAS pass on the flat views, no temporary (both arrays C-contiguous, same float dtype)."""

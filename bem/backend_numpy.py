@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .backend import ArrayBackend, require_workers
+from .backend import ArrayBackend, require_workers, write_into
 
 __all__ = ["NumpyBackend"]
 
@@ -28,11 +28,11 @@ class NumpyBackend(ArrayBackend):
     def __init__(self, workers: int = 1):
         require_workers(workers)
 
-    def rfft2(self, field: np.ndarray) -> np.ndarray:
-        return np.fft.rfft2(field)
+    def rfft2(self, field: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        return write_into(out, np.fft.rfft2(field))
 
-    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-        return np.fft.irfft2(spectrum, s=shape)
+    def irfft2(self, spectrum: np.ndarray, shape: tuple[int, int], out: np.ndarray | None = None) -> np.ndarray:
+        return write_into(out, np.fft.irfft2(spectrum, s=shape))
 
     def __repr__(self) -> str:
         return "NumpyBackend()"

@@ -642,7 +642,7 @@ class RMDSolver:
                 return _Relaxed(gap, np.array(demand), external, history, False, np.inf, spectral_bound.bound,
                                 spectral_bound.restarts, precision_stalled=True)
             if control.adapts_mean_mode and step % MEAN_MODE_INTERVAL == 0:
-                weighting.set_mean_weight(self._mean_mode_compliance(~evaluation.dynamic, scale))
+                weighting.set_mean_weight(self._mean_mode_compliance(~evaluation.dynamic, scale, weighting.scratch))
             force, dynamic = evaluation.force, evaluation.dynamic
             alpha, beta = _heavy_ball(spectral_bound.bound)
             backend.heavy_ball(momentum, force, alpha, beta)  # held nodes keep zero momentum: the rules zero it
@@ -686,7 +686,7 @@ class RMDSolver:
                 raise ValueError(f"{name}.stress(u) returned {values.ravel()[index]!r} at u = "
                                  f"{separation.ravel()[index]:.6g} m during the solve (it must be finite for u >= 0)")
 
-    def _mean_mode_compliance(self, held: np.ndarray, pressure_scale: float) -> float:
+    def _mean_mode_compliance(self, held: np.ndarray, pressure_scale: float, work) -> float:
         """Mass weight (m/Pa) of the mean mode under load control: the inverse contact stiffness.
 
         ``min(MEAN_MODE_HEIGHT_FACTOR h_rms / p, MEAN_MODE_FACTOR / k_c)`` with ``p`` the pressure
@@ -694,9 +694,10 @@ class RMDSolver:
         (:func:`bem.transforms.contact_stiffness`), at least that of one held node (the first
         contact: without it a surface with no node in contact would get an unbounded compliance
         and overshoot the wall at tiny loads), and at least the longest wavelength's compliance.
+        ``work``: the ``(field, spectrum)`` arrays the stiffness is computed in.
         """
         compliance = MEAN_MODE_HEIGHT_FACTOR * self._height_rms / pressure_scale if pressure_scale > 0 else np.inf
-        stiffness = max(contact_stiffness(held, self._kernel), self._node_stiffness)
+        stiffness = max(contact_stiffness(held, self._kernel, work), self._node_stiffness)
         if stiffness > 0:
             compliance = min(compliance, MEAN_MODE_FACTOR / stiffness)
         return max(self._kernel.max_compliance, compliance if np.isfinite(compliance) else 0.0)

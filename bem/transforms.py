@@ -62,6 +62,14 @@ class MassWeighting:
         dtype = PRECISIONS[precision]
         self._weights = np.array(weights, dtype=dtype)  # a copy: set_mean_weight must not leak into the caller's
         self._shape, self._backend = kernel.shape, kernel.backend
+        # the transforms' outputs: reused at every step instead of new grid-sized arrays (bem.backend)
+        self._spectrum = kernel.backend.empty(self._weights.shape, np.result_type(dtype, np.complex64))
+        self._field = kernel.backend.empty(kernel.shape, dtype)
+
+    @property
+    def scratch(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(field, spectrum)``: the transform's work arrays, free to use between calls of :meth:`apply`."""
+        return self._field, self._spectrum
 
     def set_mean_weight(self, weight: float) -> None:
         """Set the mass weight of the mean mode (m/Pa, > 0); the solver adapts it under load control."""
@@ -81,9 +89,9 @@ class MassWeighting:
             Output array of the grid's shape (float32 or float64).
         """
         backend = self._backend
-        spectrum = backend.rfft2(np.asarray(momentum, dtype=self._weights.dtype))
+        spectrum = backend.rfft2(np.asarray(momentum, dtype=self._weights.dtype), self._spectrum)
         backend.scale(spectrum, self._weights)
-        return backend.multiply(backend.irfft2(spectrum, self._shape), mask, out)
+        return backend.multiply(backend.irfft2(spectrum, self._shape, self._field), mask, out)
 
 
 class ElasticStress:
@@ -117,6 +125,8 @@ class ElasticStress:
         self._reference = backend.empty(kernel.shape)
         self._value = backend.empty(kernel.shape)
         self._difference = backend.empty(kernel.shape, dtype)
+        self._spectrum = backend.empty(self._stiffness.shape, np.result_type(dtype, np.complex64))
+        self._increment = backend.empty(kernel.shape, dtype)
         self._epsilon = float(np.finfo(dtype).eps)
         # rms of K over the full spectrum: the gain of white rounding noise of the forward transform
         self._stiffness_rms = float(np.sqrt(np.sum(half_spectrum_weights(kernel.shape) * np.abs(kernel.stiffness) ** 2)
@@ -141,15 +151,15 @@ class ElasticStress:
         """
         kernel, backend = self._kernel, self._kernel.backend
         difference_sq = backend.difference_sumsq(gap, self._reference_gap, self._difference)
-        spectrum = backend.rfft2(self._difference)
+        spectrum = backend.rfft2(self._difference, self._spectrum)
         # Parseval on the half spectrum, every column counted twice: an upper estimate is enough here
         increment_rms = np.sqrt(2.0 * backend.scale_sumsq(spectrum, self._stiffness)) / self._difference.size
         difference_rms = np.sqrt(difference_sq / self._difference.size)
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * (increment_rms + difference_rms * self._stiffness_rms)
-        return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape), self._value)
+        return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape, self._increment), self._value)
 
 
-def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
+def contact_stiffness(held: np.ndarray, kernel: SpectralKernel, work: tuple[np.ndarray, np.ndarray] | None = None) -> float:
     """Stiffness per nominal area (Pa/m) of a rigid approach of the free surface, the held nodes fixed.
 
     The Rayleigh quotient ``<1_Q, K 1_Q> / N`` of the indicator ``1_Q`` of the held nodes (the
@@ -165,7 +175,15 @@ def contact_stiffness(held: np.ndarray, kernel: SpectralKernel) -> float:
         Boolean mask of the held (contact) nodes.
     kernel : SpectralKernel
         Stiffness ``1/M_zz`` on the rfft2 grid (Pa/m).
+    work : (numpy.ndarray, numpy.ndarray), optional
+        A real field of the grid and a complex half spectrum of its precision to work in (e.g.
+        :attr:`MassWeighting.scratch`); default: new float32 arrays.
     """
     backend = kernel.backend
-    spectrum = backend.rfft2(held.astype(np.float32))
+    if work is None:
+        spectrum = backend.rfft2(held.astype(np.float32))
+    else:
+        field, spectrum = work
+        np.copyto(field, held)
+        spectrum = backend.rfft2(field, spectrum)
     return backend.half_spectrum_power(spectrum, kernel.stiffness, kernel.shape[1]) / held.size ** 2

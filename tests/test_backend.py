@@ -38,13 +38,13 @@ class CountingNumpyBackend(NumpyBackend):
         super().__init__()
         self.calls = {"rfft2": 0, "irfft2": 0, "axpy": 0, "vdot": 0}
 
-    def rfft2(self, field):
+    def rfft2(self, field, out=None):
         self.calls["rfft2"] += 1
-        return super().rfft2(field)
+        return super().rfft2(field, out)
 
-    def irfft2(self, spectrum, shape):
+    def irfft2(self, spectrum, shape, out=None):
         self.calls["irfft2"] += 1
-        return super().irfft2(spectrum, shape)
+        return super().irfft2(spectrum, shape, out)
 
     def axpy(self, target, source, factor):
         self.calls["axpy"] += 1
@@ -245,3 +245,50 @@ def test_kernel_rejects_a_non_backend(backend):
 def test_backends_reject_bad_workers(backend, workers):
     with pytest.raises(ValueError, match="workers"):
         backend(workers)
+
+
+TRANSFORM_BACKENDS = [ScipyBackend, NumpyBackend] + ([get_backend("numba").__class__] if "numba" in BACKENDS
+                                                     and importlib.util.find_spec("numba") else [])
+
+
+@pytest.mark.parametrize("backend_class", TRANSFORM_BACKENDS)
+@pytest.mark.parametrize("shape", [(64, 48), (33, 17), (20, 30)])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_transforms_write_into_out_and_equal_the_transforms_without(backend_class, shape, dtype):
+    """``out`` is written and returned; the values are those of the call without it (scipy's own
+    pocketfft path bit for bit forward; back to rounding, bit for bit on power-of-two grids)."""
+    backend = backend_class()
+    field = np.random.default_rng(4).standard_normal(shape).astype(dtype)
+    complex_dtype = np.result_type(dtype, np.complex64)
+    out = np.full((shape[0], shape[1] // 2 + 1), np.nan, complex_dtype)
+    spectrum = backend.rfft2(field, out)
+    assert spectrum is out
+    np.testing.assert_array_equal(spectrum, backend.rfft2(field))
+    real_out = np.full(shape, np.nan, dtype)
+    back = backend.irfft2(spectrum.copy(), shape, real_out)
+    assert back is real_out
+    expected = backend.irfft2(spectrum.copy(), shape)
+    if shape == (64, 48) and backend_class is not NumpyBackend:
+        np.testing.assert_array_equal(back, expected)
+    eps = np.finfo(dtype).eps
+    np.testing.assert_allclose(back, expected, rtol=0, atol=20 * eps * np.max(np.abs(field)))
+    np.testing.assert_allclose(back, field, rtol=0, atol=50 * eps * np.max(np.abs(field)))
+
+
+def test_transforms_with_out_fall_back_to_a_copy_without_scipys_binding(monkeypatch):
+    """Where scipy's private pocketfft binding is missing or differs, ``out`` receives a copy."""
+    monkeypatch.setattr(bem.backend, "_POCKETFFT", None)
+    backend = ScipyBackend()
+    field = np.random.default_rng(5).standard_normal((16, 10))
+    out = np.empty((16, 6), complex)
+    assert backend.rfft2(field, out) is out
+    np.testing.assert_array_equal(out, scipy.fft.rfft2(field))
+    real = np.empty((16, 10))
+    assert backend.irfft2(out, (16, 10), real) is real
+    np.testing.assert_allclose(real, field, rtol=0, atol=1e-14)
+
+
+def test_scipys_binding_is_used_where_it_matches_scipy_fft():
+    """The check at import accepted the binding of the installed scipy (else the fallback above runs
+    and the solver's steps allocate their transforms' outputs again: this test says so)."""
+    assert bem.backend._POCKETFFT is not None

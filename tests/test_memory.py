@@ -34,7 +34,12 @@ def spectrum(n):
 
 
 def traced_peak(function):
-    """Peak bytes numpy allocates while ``function()`` runs (what is alive before is not counted)."""
+    """Peak bytes numpy allocates while ``function()`` runs (what is alive before is not counted).
+
+    ``function`` runs once untraced first: what a first call loads once per process (compiled
+    kernels from numba's cache, modules imported on first use) is not part of the estimate, and
+    the result must not depend on which test ran before."""
+    function()
     tracemalloc.start()
     try:
         tracemalloc.reset_peak()

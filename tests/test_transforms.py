@@ -194,3 +194,26 @@ def test_incremental_stress_estimate_covers_a_smooth_increment_on_a_stiff_kernel
     increment_only = 10 * np.finfo(np.float32).eps * rms(stiff.stress(gap - reference))
     assert error <= field.rounding_error + floor
     assert error > 10 * increment_only  # the case the amplified-noise term is for
+
+
+def test_steps_allocate_no_grid_sized_array(kernel):
+    """The two transform pairs of a step write into work arrays of their own: a new array of grid
+    size at every step is fresh memory from the operating system, zero-filled page by page."""
+    import tracemalloc
+
+    rng = np.random.default_rng(9)
+    gap, momentum = rng.random(SHAPE) * 1e-6, rng.standard_normal(SHAPE).astype(np.float32)
+    stress = ElasticStress(kernel, np.zeros(SHAPE), "mixed")
+    stress.exact(gap)
+    moved = gap * 1.01
+    weighting = MassWeighting(kernel.compliance, kernel, "mixed")
+    mask, out = np.ones(SHAPE, bool), np.empty(SHAPE, np.float32)
+    for _ in range(2):  # the second round is traced: plans and kernels are loaded by then
+        tracemalloc.start()
+        start, _ = tracemalloc.get_traced_memory()
+        stress.incremental(moved)
+        weighting.apply(momentum, mask, out)
+        contact_stiffness(mask, kernel, weighting.scratch)
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+    assert peak - start < 0.05 * gap.nbytes
