@@ -82,6 +82,18 @@ def _half_spectrum_power(spectrum, weights, columns):
 
 
 @compile_pass
+def _dot(first, second):
+    rows, columns = first.shape
+    sums = np.zeros(rows)
+    for row in prange(rows):
+        total = 0.0
+        for column in range(columns):
+            total += np.float64(first[row, column]) * np.float64(second[row, column])
+        sums[row] = total
+    return sums
+
+
+@compile_pass
 def _add(first, second, out):
     rows, columns = out.shape
     for row in prange(rows):
@@ -164,6 +176,15 @@ class NumbaBackend(ScipyBackend):
     def _sum(self, kernel: CompiledPass, *arguments):
         """The kernel's per-row sums added up in order, outside the parallel region (deterministic)."""
         return np.sum(self._call(kernel, *arguments), axis=0)
+
+    def vdot(self, first, second) -> float:
+        """Real 2-D fields of one shape: summed in float64 by grid rows (BLAS, whose idle threads
+        spin against the FFT's, and which sums float32 in float32, is not called); other arrays
+        as :meth:`bem.backend.ArrayBackend.vdot`."""
+        if first.ndim == second.ndim == 2 and first.shape == second.shape and not (
+                np.iscomplexobj(first) or np.iscomplexobj(second)):
+            return float(self._sum(_dot, first, second))
+        return super().vdot(first, second)
 
     def difference_sumsq(self, first, second, out) -> float:
         return float(self._sum(_difference_sumsq, first, second, out))

@@ -40,10 +40,10 @@ the committed ones are ``benchmarks/results/rmd.json`` (256-1024), ``rmd_large.j
 4096) and ``rmd_8192.json``.
 
 ``OPENBLAS_NUM_THREADS=1`` is set before numpy is imported; the FFTs use all cores (workers=-1).
-The children also run with ``MALLOC_MMAP_THRESHOLD_`` and ``MALLOC_TRIM_THRESHOLD_`` at 1 GiB:
-glibc otherwise serves every array above 32 MiB (from 2048 x 2048 on) with fresh ``mmap`` pages,
-and the page faults of the FFT outputs cost as much as the transforms (``--default-malloc``
-turns this off, for comparison).
+The children run with the allocator's defaults, as a user's process does: the solver's steps
+allocate no grid-sized array (:mod:`bem.backend`), and the unit pair is the faster of
+``scipy.fft`` and the backend's transforms into preallocated arrays (a fresh output array is
+new pages from the operating system, zero-filled by the kernel at every call).
 """
 from __future__ import annotations
 
@@ -70,7 +70,6 @@ if __package__ in (None, ""):  # run as a script (python benchmarks/bench_rmd.py
 from benchmarks.records import command_line, write_record  # noqa: E402
 
 CELL = 1e-3  # m
-MALLOC_SETTINGS = {"MALLOC_MMAP_THRESHOLD_": str(1 << 30), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
 SOLID_ARGS = (40e6, 0.49)  # Young's modulus (Pa), Poisson ratio: a stratum-corneum-like half-space
 PRESSURE_RATIO = 0.05  # p0 / (E* h')
 RMS_SLOPE = 1.0  # h' of the surface
@@ -132,17 +131,26 @@ def make_problem(n: int):
 def fft_pair_seconds(n: int, repeats: int = 20) -> float:
     """Fastest of ``repeats`` wall times of one float64 rfft2 + irfft2 pair on an n x n grid (workers=-1).
 
-    The minimum, not the median: on a shared machine the pair time spreads by up to 50 % between
-    runs, and the least disturbed repetition is the reproducible unit.
+    Each of two ways is timed ``repeats`` times: ``scipy.fft`` (new output arrays) and the default
+    backend into preallocated ones (:mod:`bem.backend`); the fastest repetition of either is the
+    unit.  The minimum, not the median: on a shared machine the pair time spreads by up to 50 %
+    between runs, and the least disturbed repetition is the reproducible unit.
     """
+    from bem.backend import default_backend
+
+    backend = default_backend()
     field = np.random.default_rng(0).standard_normal((n, n))
+    spectrum, back = np.empty((n, n // 2 + 1), complex), np.empty((n, n))
+    pairs = (lambda: fft.irfft2(fft.rfft2(field, workers=-1), s=field.shape, workers=-1, overwrite_x=True),
+             lambda: backend.irfft2(backend.rfft2(field, spectrum), field.shape, back))
     times = []
-    for _ in range(repeats + 1):
-        start = time.perf_counter()
-        spectrum = fft.rfft2(field, workers=-1)
-        fft.irfft2(spectrum, s=field.shape, workers=-1, overwrite_x=True)
-        times.append(time.perf_counter() - start)
-    return float(np.min(times[1:]))
+    for pair in pairs:
+        for repetition in range(repeats + 1):
+            start = time.perf_counter()
+            pair()
+            if repetition:  # the first call of each plans the transforms
+                times.append(time.perf_counter() - start)
+    return float(np.min(times))
 
 
 def warm_up() -> None:
@@ -167,11 +175,14 @@ def best_seconds(function, repeats: int) -> float:
 
 
 def fft_seconds_in(profile: cProfile.Profile) -> tuple[float, int]:
-    """Total time in the pocketfft r2c/c2r kernels (both precisions) and the number of r2c calls."""
+    """Total time in the pocketfft kernels (both precisions) and the number of r2c calls (the rfft2).
+
+    The transforms into preallocated arrays call the complex pass (c2c) and the real pass (c2r)
+    of an inverse transform separately; ``scipy.fft`` calls c2r alone."""
     stats = pstats.Stats(profile).stats
     seconds, calls = 0.0, 0
     for (_, _, name), (_, primitive_calls, total_time, _, _) in stats.items():
-        if name.endswith(("pypocketfft.r2c>", "pypocketfft.c2r>")):
+        if name.endswith(("pypocketfft.r2c>", "pypocketfft.c2r>", "pypocketfft.c2c>")):
             seconds += total_time
             calls += primitive_calls if name.endswith("r2c>") else 0
     return seconds, calls
@@ -281,7 +292,6 @@ def main(argv=None) -> int:
     parser.add_argument("--cg-max", type=int, default=1024, help="largest N also solved with Polonsky-Keer CG")
     parser.add_argument("--lj-max", type=int, default=2048, help="largest N also solved with the LJ wall")
     parser.add_argument("--json", help="write the rows to this JSON file (a benchmarks.records record)")
-    parser.add_argument("--default-malloc", action="store_true", help="run the children without MALLOC_SETTINGS")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--with-cg", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--with-lj", action="store_true", help=argparse.SUPPRESS)
@@ -313,8 +323,6 @@ def main(argv=None) -> int:
         if n <= args.numpy_passes_max:
             command.append("--with-numpy-passes")
         environment = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-        if not args.default_malloc:
-            environment.update(MALLOC_SETTINGS)
         completed = subprocess.run(command, capture_output=True, text=True, env=environment)
         if completed.returncode != 0:
             print(completed.stderr, file=sys.stderr)
@@ -326,7 +334,6 @@ def main(argv=None) -> int:
     if args.json:
         settings = {"sizes": args.sizes, "cg_max": args.cg_max, "lj_max": args.lj_max, "double_max": args.double_max,
                     "tamaas_max": args.tamaas_max, "numpy_passes_max": args.numpy_passes_max,
-                    "default_malloc": args.default_malloc,
                     "pressure_ratio": PRESSURE_RATIO, "rms_slope": RMS_SLOPE, "tolerance": TOLERANCE, "seed": SEED,
                     "solve_repeats": SOLVE_REPEATS}
         write_record(args.json, "rmd", command_line("benchmarks.bench_rmd", argv),

@@ -235,3 +235,21 @@ def test_half_spectrum_power_is_the_full_spectrum_sum(compiled, columns, dtype):
     spectrum = REFERENCE.rfft2(field)
     for backend in (compiled, REFERENCE):
         assert backend.half_spectrum_power(spectrum, np.sqrt(q), columns) == pytest.approx(expected, rel=1e-5)
+
+
+@pytest.mark.parametrize("dtypes", [(np.float32, np.float32), (np.float64, np.float32), (np.float64, np.float64)])
+def test_dot_product_of_two_fields_is_summed_in_float64(compiled, dtypes):
+    first, second = (field.astype(dtype) for field, dtype in zip(_fields(np.float64, seed=8)[:2], dtypes))
+    expected = float(np.sum(first.astype(float) * second.astype(float)))
+    assert compiled.vdot(first, second) == pytest.approx(expected, rel=1e-13)
+    assert compiled.vdot(first, second) == pytest.approx(REFERENCE.vdot(first, second), rel=1e-5)
+    first[2, 3] = np.nan
+    assert np.isnan(compiled.vdot(first, second))
+
+
+def test_dot_product_of_other_arrays_is_the_reference(compiled):
+    rng = np.random.default_rng(2)
+    spectrum = (rng.standard_normal(SHAPE) + 1j * rng.standard_normal(SHAPE)).astype(np.complex64)
+    assert compiled.vdot(spectrum, spectrum) == REFERENCE.vdot(spectrum, spectrum)
+    vector = rng.standard_normal(50)
+    assert compiled.vdot(vector, vector) == REFERENCE.vdot(vector, vector)
