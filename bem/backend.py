@@ -27,8 +27,7 @@ Transform convention (both directions unnormalised forward, ``1/N`` on the way b
 transforms take an optional ``out``: the solver's steps write into work arrays of their own, so
 that a step allocates no grid-sized array.  A fresh array of more than a few MiB is new memory
 from the operating system at every step (glibc returns freed blocks above its thresholds), and
-the kernel's zero-filling of those pages cost more than a third of a 2048² step on the 2-core
-machine (10^4 page faults per step, 3.5 s of system time in a 10 s solve).
+on large grids the page faults of zero-filling it cost a good part of a step.
 """
 from __future__ import annotations
 

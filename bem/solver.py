@@ -101,12 +101,13 @@ control, forms its forces and makes its whole move (the stop at the wall and the
 products of the spectral bound included) in one pass each.  numpy evaluates each of them as
 several memory-bound passes on one core, which costs about as much as the transforms; the
 ``numba`` backend (the default where the ``fast`` extra is installed) compiles each into one
-sweep over the grid on all the cores.  Set ``OPENBLAS_NUM_THREADS=1`` in the environment
-(before numpy is imported) and let the FFT use the cores through ``workers``.  On large grids
-glibc serves every array with fresh ``mmap`` pages whose page faults cost as much as the
-transforms; ``MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824`` in the
-environment of the Python process avoids that.  Measured step costs, step counts and memory are
-in ``benchmarks/bench_rmd.py`` and the README's benchmark table.
+sweep over the grid on all the cores, its dot products included.  The transforms write into
+work arrays of the stress and the mass weighting (``out=`` of :meth:`~bem.backend.ArrayBackend.rfft2`),
+so that a step allocates no grid-sized array: fresh ones would be new pages from the operating
+system at every step.  With the ``scipy`` backend, whose dot products and ``axpy`` are BLAS
+calls, set ``OPENBLAS_NUM_THREADS=1`` in the environment (before numpy is imported) and let the
+FFT use the cores through ``workers``.  Measured step costs, step counts and memory are in
+``benchmarks/bench_rmd.py`` and the README's benchmark table.
 """
 from __future__ import annotations
 
