@@ -86,10 +86,10 @@ def solver_bytes(shape, precision: str = "mixed", control: str = "separation", s
       contact rule's work arrays, ``(18 + w) N``;
     * per solve: the spectrum of the heights ``16 H``, their stress and the gap ``16 N``;
     * relaxation: momentum and velocity ``2 w N``, the mixed-precision stress (reference gap,
-      reference, value in float64, the gap's increment and its stress) ``(24 + 2 w) N``, plus
+      reference, value in float64, the gap's increment, then its stress) ``(24 + w) N``, plus
       ``8 H`` of float32 copies of the kernel in the mixed precision; the work arrays of the two
-      transform pairs of a step (a real field and a half spectrum each, reused at every step),
-      ``2 w N + 4 w H``;
+      transform pairs of a step (reused at every step): the half spectrum of each, ``4 w H``, and
+      the real output of the mass weighting, ``w N``;
     * the final force balance and state: ``26 N`` of temporaries.
 
     Options add: displacement control ``12 N`` (mixed) or ``8 N`` (double) for the free-node
@@ -117,7 +117,7 @@ def solver_bytes(shape, precision: str = "mixed", control: str = "separation", s
         raise ValueError(f"control must be 'separation' or 'pressure', got {control!r}")
     nodes, half = _grid(shape)
     work = 4 if precision == "mixed" else 8
-    per_node = (18 + work) + 16 + 2 * work + (24 + 2 * work) + work + 26
+    per_node = (18 + work) + 16 + 2 * work + (24 + work) + work + 26
     per_half = 32 + 16 + (8 if precision == "mixed" else 0) + 4 * work
     if control == "separation":
         per_node += 12 if precision == "mixed" else 8

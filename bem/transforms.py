@@ -126,7 +126,6 @@ class ElasticStress:
         self._value = backend.empty(kernel.shape)
         self._difference = backend.empty(kernel.shape, dtype)
         self._spectrum = backend.empty(self._stiffness.shape, np.result_type(dtype, np.complex64))
-        self._increment = backend.empty(kernel.shape, dtype)
         self._epsilon = float(np.finfo(dtype).eps)
         # rms of K over the full spectrum: the gain of white rounding noise of the forward transform
         self._stiffness_rms = float(np.sqrt(np.sum(half_spectrum_weights(kernel.shape) * np.abs(kernel.stiffness) ** 2)
@@ -156,7 +155,8 @@ class ElasticStress:
         increment_rms = np.sqrt(2.0 * backend.scale_sumsq(spectrum, self._stiffness)) / self._difference.size
         difference_rms = np.sqrt(difference_sq / self._difference.size)
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * (increment_rms + difference_rms * self._stiffness_rms)
-        return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape, self._increment), self._value)
+        # the increment's stress overwrites the increment, transformed already
+        return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape, self._difference), self._value)
 
 
 def contact_stiffness(held: np.ndarray, kernel: SpectralKernel, work: tuple[np.ndarray, np.ndarray] | None = None) -> float:
