@@ -110,13 +110,14 @@ class SpectralKernel:
         """Largest ``1 / M_zz`` on the grid (Pa/m): the stiffest (shortest-wavelength) mode."""
         return float(self.stiffness.max())
 
-    def forward(self, field: np.ndarray) -> np.ndarray:
-        """``rfft2`` of a real field on the grid (unnormalised, scipy convention), by the backend."""
-        return self.backend.rfft2(field)
+    def forward(self, field: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """``rfft2`` of a real field on the grid (unnormalised, scipy convention), by the backend
+        (into ``out`` where given: :meth:`bem.backend.ArrayBackend.rfft2`)."""
+        return self.backend.rfft2(field, out)
 
-    def backward(self, spectrum: np.ndarray) -> np.ndarray:
-        """Inverse of :meth:`forward`; overwrites ``spectrum``."""
-        return self.backend.irfft2(spectrum, self.shape)
+    def backward(self, spectrum: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Inverse of :meth:`forward` (into ``out`` where given); overwrites ``spectrum``."""
+        return self.backend.irfft2(spectrum, self.shape, out)
 
     def displacement(self, stress: np.ndarray) -> np.ndarray:
         """Zero-mean normal displacement ``w`` (m) under a surface stress field (Pa), SI eq. A3."""
@@ -124,11 +125,16 @@ class SpectralKernel:
         spectrum *= self.compliance
         return self.backward(spectrum)
 
-    def stress(self, displacement: np.ndarray) -> np.ndarray:
-        """Zero-mean surface stress (Pa, compressive > 0) that holds a displacement field ``w`` (m)."""
-        spectrum = self.forward(displacement)
+    def stress(self, displacement: np.ndarray, out: np.ndarray | None = None,
+               spectrum: np.ndarray | None = None) -> np.ndarray:
+        """Zero-mean surface stress (Pa, compressive > 0) that holds a displacement field ``w`` (m).
+
+        ``out`` (the stress, real) and ``spectrum`` (complex, the half spectrum): optional work
+        arrays in the precision of ``displacement``, written instead of new arrays.
+        """
+        spectrum = self.forward(displacement, spectrum)
         spectrum *= self.stiffness
-        return self.backward(spectrum)
+        return self.backward(spectrum, out)
 
     def transmit(self, stress: np.ndarray, transfer: np.ndarray) -> np.ndarray:
         """Apply a real transfer function on the grid to a stress field, keeping its mean.

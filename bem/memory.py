@@ -87,9 +87,10 @@ def solver_bytes(shape, precision: str = "mixed", control: str = "separation", s
     * per solve: the spectrum of the heights ``16 H``, their stress and the gap ``16 N``;
     * relaxation: momentum and velocity ``2 w N``, the mixed-precision stress (reference gap,
       reference, value in float64, the gap's increment, then its stress) ``(24 + w) N``, plus
-      ``8 H`` of float32 copies of the kernel in the mixed precision; the work arrays of the two
-      transform pairs of a step (reused at every step): the half spectrum of each, ``4 w H``, and
-      the real output of the mass weighting, ``w N``;
+      ``8 H`` of float32 copies of the kernel in the mixed precision; the work arrays of the
+      transforms (reused at every step): the stress's half spectrum ``16 H`` (complex128, for its
+      float64 pair, shared by its work-precision pair), the mass weighting's ``2 w H`` and its real
+      output ``w N``;
     * the final force balance and state: ``26 N`` of temporaries.
 
     Options add: displacement control ``12 N`` (mixed) or ``8 N`` (double) for the free-node
@@ -118,7 +119,7 @@ def solver_bytes(shape, precision: str = "mixed", control: str = "separation", s
     nodes, half = _grid(shape)
     work = 4 if precision == "mixed" else 8
     per_node = (18 + work) + 16 + 2 * work + (24 + work) + work + 26
-    per_half = 32 + 16 + (8 if precision == "mixed" else 0) + 4 * work
+    per_half = 32 + 16 + (8 if precision == "mixed" else 0) + 16 + 2 * work
     if control == "separation":
         per_node += 12 if precision == "mixed" else 8
     per_node += 40 * bool(smooth_law) + 16 * bool(electroadhesion) + 2 * bool(hardness)

@@ -125,7 +125,9 @@ class ElasticStress:
         self._reference = backend.empty(kernel.shape)
         self._value = backend.empty(kernel.shape)
         self._difference = backend.empty(kernel.shape, dtype)
-        self._spectrum = backend.empty(self._stiffness.shape, np.result_type(dtype, np.complex64))
+        # the half spectra of the float64 pair (exact) and of the increments' pair share one array
+        self._exact_spectrum = backend.empty(self._stiffness.shape, np.complex128)
+        self._spectrum = _leading_view(self._exact_spectrum, np.result_type(dtype, np.complex64))
         self._epsilon = float(np.finfo(dtype).eps)
         # rms of K over the full spectrum: the gain of white rounding noise of the forward transform
         self._stiffness_rms = float(np.sqrt(np.sum(half_spectrum_weights(kernel.shape) * np.abs(kernel.stiffness) ** 2)
@@ -137,7 +139,8 @@ class ElasticStress:
 
         The returned array is owned by this object and valid until the next call.
         """
-        np.add(self._kernel.stress(gap), self._height_stress, out=self._reference)
+        stress = self._kernel.stress(gap, out=self._reference, spectrum=self._exact_spectrum)
+        np.add(stress, self._height_stress, out=stress)
         np.copyto(self._reference_gap, gap)
         self.rounding_error = 0.0
         return self._reference
@@ -157,6 +160,12 @@ class ElasticStress:
         self.rounding_error = ROUNDING_FACTOR * self._epsilon * (increment_rms + difference_rms * self._stiffness_rms)
         # the increment's stress overwrites the increment, transformed already
         return backend.add(self._reference, backend.irfft2(spectrum, kernel.shape, self._difference), self._value)
+
+
+def _leading_view(array: np.ndarray, dtype) -> np.ndarray:
+    """The first bytes of a C-contiguous ``array`` as a C-contiguous array of its shape in ``dtype`` (no larger)."""
+    count = int(np.prod(array.shape))
+    return array.reshape(-1).view(np.uint8)[:count * np.dtype(dtype).itemsize].view(dtype).reshape(array.shape)
 
 
 def contact_stiffness(held: np.ndarray, kernel: SpectralKernel, work: tuple[np.ndarray, np.ndarray] | None = None) -> float:

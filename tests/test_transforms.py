@@ -48,7 +48,11 @@ def test_exact_stress_is_the_kernel_stress(kernel):
     gap = rng.random(SHAPE) * 1e-6
     height_stress = rng.standard_normal(SHAPE) * 1e4
     field = ElasticStress(kernel, height_stress)
-    np.testing.assert_allclose(field.exact(gap), kernel.stress(gap) + height_stress, rtol=0, atol=1e-9)
+    expected = kernel.stress(gap) + height_stress
+    # float64 to rounding: the exact pair transforms into work arrays (the inverse in two passes,
+    # each normalised by its axis, which rounds differently from one 1/N on a 96-row grid); a
+    # float32 pair would be off by ~1e-7 of the stress
+    np.testing.assert_allclose(field.exact(gap), expected, rtol=0, atol=1e-14 * np.max(np.abs(expected)))
     assert field.rounding_error == 0.0
 
 
