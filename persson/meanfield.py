@@ -16,6 +16,7 @@ Units: SI throughout (Pa, m, V, Hz).
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import NamedTuple, Sequence
 
@@ -441,6 +442,23 @@ class _ContactState:
 
 
 @dataclass(frozen=True, eq=False)
+class _AdhesiveTable:
+    """``<sigma_adh>(p)`` of one law on a scan: pressures (Pa) and mean adhesive stresses (Pa)."""
+
+    pressures: np.ndarray
+    stresses: np.ndarray
+
+    @functools.cached_property
+    def spline(self) -> CubicSpline:
+        """The stresses against ``ln p``, built once for all the nominal pressures of a sweep."""
+        return CubicSpline(np.log(self.pressures), self.stresses)
+
+    def scaled(self, factor: float) -> "_AdhesiveTable":
+        """The table of the law whose stress is ``factor`` times this one's (the spline built anew)."""
+        return _AdhesiveTable(self.pressures, self.stresses * factor)
+
+
+@dataclass(frozen=True, eq=False)
 class MeanFieldSolution:
     """The mean-field answer at one nominal pressure (returned by :meth:`MeanField.solve`).
 
@@ -772,8 +790,8 @@ class MeanField:
         Returns
         -------
         list
-            One table per law, ``(pressures, stresses)``: the scan pressures in Pa (``log_scan``
-            with ``scan_step``, shared) and that law's mean adhesive stress at each in Pa; every
+            One :class:`_AdhesiveTable` per law: the scan pressures in Pa (``log_scan`` with
+            ``scan_step``, shared) and that law's mean adhesive stress at each in Pa; every
             entry None where the range is empty (no law attracts more than the float resolution of
             ``lower + span``).
         """
@@ -782,7 +800,7 @@ class MeanField:
             return [None] * len(laws)
         scan = log_scan(lower, upper, self.scan_step)
         stresses = np.column_stack(thread_map(lambda p: self._state(p).adhesive_stresses(laws), scan, workers))
-        return [(scan, row) for row in stresses]
+        return [_AdhesiveTable(scan, row) for row in stresses]
 
     def _ceiling(self) -> float:
         return np.inf if self.hardness is None else self.hardness * (1.0 - 1e-9)
@@ -790,7 +808,7 @@ class MeanField:
     def _branches(self, nominal: float, law, table, attraction) -> list[Root]:
         """Every root (Pa) of ``p0 + <sigma_adh>(p) - p`` on ``[p0, p0 + sup sigma]``.
 
-        ``table``: optional ``(pressures, <sigma_adh>)`` scanned once for a whole sweep (the
+        ``table``: optional :class:`_AdhesiveTable` scanned once for a whole sweep (the
         adhesive stress at a given pressure does not depend on ``p0``); ``attraction(p)``: the
         mean adhesive stress of ``law`` at ``p`` (Pa), memoised by the caller.  Without a table, a law whose
         stress falls with the gap is scanned with :func:`monotone_scan` (only the scan points
@@ -807,11 +825,11 @@ class MeanField:
             else:
                 values = [residual(p) for p in points]
         else:
-            pressures, stresses = table
+            pressures, stresses = table.pressures, table.stresses
             inside = (pressures > nominal * (1 + 1e-12)) & (pressures < upper * (1 - 1e-12))
             # the ends' residuals only need their signs (and serve as first guesses): estimated from
             # the table where the sign is unambiguous, computed otherwise
-            interpolated = CubicSpline(np.log(pressures), stresses)
+            interpolated = table.spline
             if pressures[0] == nominal:  # a sweep's table starts at its lowest p0
                 start = nominal + stresses[0] - nominal
             else:
@@ -984,7 +1002,7 @@ class MeanField:
 
         def solve_at(voltage):
             law = electroadhesion.with_voltage(float(voltage))
-            scaled = None if table is None else (table[0], table[1] * (voltage / table[2]) ** 2)
+            scaled = None if table is None else table[0].scaled((voltage / table[1]) ** 2)
             return self._solve(pressure, law, scaled)
 
         rows = []
@@ -1002,7 +1020,7 @@ class MeanField:
         return pd.DataFrame(rows, columns=columns)
 
     def _voltage_table(self, pressure, voltages, electroadhesion, workers):
-        """``(pressures, <sigma_adh>, V_top)`` scanned once at the largest |V|, or None.
+        """``(table, V_top)``: the :class:`_AdhesiveTable` scanned once at the largest |V|, or None.
 
         The Maxwell stress scales as ``V^2`` at every gap, so ``<sigma_adh>(p)`` at another voltage
         is this table times ``(V / V_top)^2``; the scaling is checked on the probe gaps first.
@@ -1015,7 +1033,7 @@ class MeanField:
         if not np.allclose(half.stress(_STRESS_PROBE), 0.25 * law.stress(_STRESS_PROBE), rtol=1e-12, atol=0.0):
             return None
         table = self._adhesive_tables(pressure, [law], workers=workers)[0]
-        return None if table is None else (*table, top)
+        return None if table is None else (table, top)
 
     def frequency_sweep(self, pressure: float, frequencies: Sequence[float], electroadhesion,
                         route: str = "stress-averaged", phases: int = 16, *, workers: int = -1) -> pd.DataFrame:

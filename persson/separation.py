@@ -308,12 +308,14 @@ class SeparationDistribution:
             shift = centres * scale
             kernel = np.empty((u.size, widths.size))
             near_zero = int(np.searchsorted(u, _SERIES_REACH / float(np.max(scale)), side="right"))
-            kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
             rest = kernel[near_zero:]
             compiled = compiled_kernels()
-            if compiled is not None:  # the same values in one compiled loop (persson.separation_numba)
+            if compiled is not None:  # the same values in compiled loops (persson.separation_numba)
+                beta, prefactor = _near_zero_series(shift)
+                compiled.folded_gaussian_series(u[:near_zero] ** 2, scale**2, beta, prefactor, kernel[:near_zero])
                 compiled.folded_gaussian_kernel(u[near_zero:], scale, shift, _EXPONENT_CAP, rest)
             else:
+                kernel[:near_zero] = _folded_kernel_near_zero(u[:near_zero], scale, shift)
                 np.multiply.outer(u[near_zero:], scale, out=rest)
                 mirror = rest + shift
                 rest -= shift
@@ -596,15 +598,21 @@ def _folded_kernel_near_zero(u, scale, shift):
     numpy.ndarray
         The kernel, shape ``(u.size, scale.size)`` (dimensionless).
     """
-    beta = _SERIES_MATRIX @ np.vander(4.0 * shift**2, _SERIES_ORDER + 1, increasing=True).T
+    beta, prefactor = _near_zero_series(shift)
     x = np.multiply.outer(u * u, scale * scale)
     series = x * beta[-1]
     for coefficient in beta[-2:0:-1]:
         series += coefficient
         series *= x
     series += 1.0
-    series *= 2.0 * np.exp(-shift**2)
+    series *= prefactor
     return series
+
+
+def _near_zero_series(shift):
+    """``(beta, 2 exp(-b^2))`` of :func:`_folded_kernel_near_zero`: ``beta[n, k] = beta_n(b_k)``, ``beta[0] = 1``."""
+    beta = _SERIES_MATRIX @ np.vander(4.0 * shift**2, _SERIES_ORDER + 1, increasing=True).T
+    return beta, 2.0 * np.exp(-shift**2)
 
 
 def _folded_normal_mean(centre, width):

@@ -1,6 +1,6 @@
 """Compiled kernels of :mod:`persson.separation` (the optional ``fast`` extra: numba).
 
-The two loops that dominate a mean-field sweep with electroadhesion, each one compiled sweep in
+The loops that dominate a mean-field sweep with electroadhesion, each one compiled sweep in
 place of several numpy passes, serial (on the kernels of a sweep, some 10^5 entries each, a
 parallel build was slower than the serial one: 1.47 s against 1.33 s for the sweep of
 ``benchmarks/bench_meanfield.py``).  They release the GIL (``nogil``): the sweeps share their
@@ -8,7 +8,8 @@ independent states among threads instead (:func:`persson.threads.thread_map`):
 
 * :func:`folded_gaussian_kernel`: the folded Gaussian kernel of the separation density's
   quadrature, ``exp(-min((a - b)^2, cap)) + exp(-min((a + b)^2, cap))`` with ``a = u scale``
-  (:meth:`persson.separation.SeparationDistribution.quadrature`);
+  (:meth:`persson.separation.SeparationDistribution.quadrature`), and on the nodes near
+  ``u = 0`` its power series (:func:`folded_gaussian_series`, bit for bit the numpy series);
 * :func:`separation_row_sums`: the sums of the separation rows, ``sum_j c_j I(x_j)`` over the
   terms of each sub-problem, ``I`` interpolated in the kernel's table of ``ln I``
   (:meth:`persson.separation.SeparationGrid.subproblem_separations` and ``mean_separation``).
@@ -24,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["folded_gaussian_kernel", "separation_row_sums"]
+__all__ = ["folded_gaussian_kernel", "folded_gaussian_series", "separation_row_sums"]
 
 
 def _folded(u, scale, shift, cap, out):
@@ -34,6 +35,17 @@ def _folded(u, scale, shift, cap, out):
             lower = position - shift[column]
             upper = position + shift[column]
             out[node, column] = np.exp(-min(lower * lower, cap)) + np.exp(-min(upper * upper, cap))
+
+
+def _series(u_squared, scale_squared, beta, prefactor, out):
+    order = beta.shape[0] - 1
+    for node in range(u_squared.size):
+        for column in range(scale_squared.size):
+            x = u_squared[node] * scale_squared[column]
+            series = x * beta[order, column]
+            for power in range(order - 1, 0, -1):
+                series = (series + beta[power, column]) * x
+            out[node, column] = (series + 1.0) * prefactor[column]
 
 
 def _rows(rows, start, row_first, row_counts, offset, coefficient, values, slopes, small_slope, small_constant,
@@ -56,6 +68,7 @@ def _rows(rows, start, row_first, row_counts, offset, coefficient, values, slope
 
 _FOLDED = njit(cache=True, nogil=True)(_folded)
 _ROWS = njit(cache=True, nogil=True)(_rows)
+_SERIES = njit(cache=True, nogil=True)(_series)
 
 
 def folded_gaussian_kernel(u: np.ndarray, scale: np.ndarray, shift: np.ndarray, cap: float,
@@ -78,6 +91,32 @@ def folded_gaussian_kernel(u: np.ndarray, scale: np.ndarray, shift: np.ndarray, 
     """
     _FOLDED(np.ascontiguousarray(u, dtype=float), np.ascontiguousarray(scale, dtype=float),
             np.ascontiguousarray(shift, dtype=float), float(cap), out)
+    return out
+
+
+def folded_gaussian_series(u_squared: np.ndarray, scale_squared: np.ndarray, beta: np.ndarray,
+                           prefactor: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The folded Gaussian kernel near ``u = 0`` by its power series in ``x = u^2 s_k^2``, into ``out``.
+
+    ``K[i, k] = prefactor_k (1 + sum_{n >= 1} beta[n, k] x^n)`` by Horner's rule, operation for
+    operation as :func:`persson.separation._folded_kernel_near_zero` (which gives ``beta`` and
+    ``prefactor = 2 exp(-b_k^2)``).
+
+    Parameters
+    ----------
+    u_squared : numpy.ndarray
+        Squared gaps in m^2, 1-D.
+    scale_squared : numpy.ndarray
+        ``1 / (2 h_k^2)`` in 1/m^2 per Gaussian.
+    beta : numpy.ndarray
+        Series coefficients, shape ``(order + 1, scale.size)`` (dimensionless).
+    prefactor : numpy.ndarray
+        ``2 exp(-b_k^2)`` per Gaussian (dimensionless).
+    out : numpy.ndarray
+        C-contiguous float64 rows ``(u.size, scale.size)``, written and returned (dimensionless).
+    """
+    _SERIES(np.ascontiguousarray(u_squared, dtype=float), np.ascontiguousarray(scale_squared, dtype=float),
+            np.ascontiguousarray(beta, dtype=float), np.ascontiguousarray(prefactor, dtype=float), out)
     return out
 
 

@@ -45,6 +45,21 @@ def test_folded_gaussian_kernel_is_the_two_exponentials():
     np.testing.assert_allclose(out, expected, rtol=1e-15, atol=1e-300)
 
 
+def test_folded_gaussian_series_is_the_numpy_series_and_the_two_exponentials():
+    """Near u = 0 (u s_k <= 0.01, b_k < 6): bit for bit the numpy series, and the two exponentials to rounding."""
+    from persson.separation_numba import folded_gaussian_series
+
+    rng = np.random.default_rng(5)
+    scale, shift = 1 / (np.sqrt(2) * (1 + rng.random(30)) * 1e-6), rng.random(30) * 6
+    u = np.geomspace(1e-12, 0.01 / np.max(scale), 40)
+    beta, prefactor = separation._near_zero_series(shift)
+    out = np.empty((40, 30))
+    assert folded_gaussian_series(u**2, scale**2, beta, prefactor, out) is out
+    np.testing.assert_array_equal(out, separation._folded_kernel_near_zero(u, scale, shift))
+    a = np.multiply.outer(u, scale)
+    np.testing.assert_allclose(out, np.exp(-(a - shift) ** 2) + np.exp(-(a + shift) ** 2), rtol=1e-14, atol=1e-300)
+
+
 @pytest.mark.parametrize("pressure", [1e-2, 1e2, 15.5e3, 1e6])
 def test_quadrature_equals_the_numpy_kernel(pressure, monkeypatch):
     distribution = MeanField(SMOOTH, LAYERED).solve(pressure).separation_distribution
