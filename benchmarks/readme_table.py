@@ -332,7 +332,7 @@ def rmd_speed_row(root: Path) -> Row:
         check += f", rms slope {_number(settings['rms_slope'])}"
     parts = []
     for row in rows:
-        text = (f"{_size(row['n'])}: {row['steps']} steps, {_number(row['step_cost_pairs'])} float64 "
+        text = (f"{_size(row['n'])}: {row['steps']} steps, {_number(row['step_cost_pairs'], 3)} float64 "
                 f"rfft2+irfft2 pairs per step in wall time ({_number(row['fft_calls'] / max(row['steps'], 1), 3)} "
                 f"rfft2 per step by count)")
         if "cg_seconds" in row:
@@ -356,7 +356,7 @@ def rmd_large_row(root: Path, name: str, check: str) -> Row:
         memory = (f"peak RSS {_number(row['peak_rss_mib'] / 1024, 3)} GiB"
                   + ("" if estimate is None else f" (bem.memory estimate {_number(estimate / 1024, 3)} GiB)"))
         parts.append(f"{_size(row['n'])}: {row['steps']} steps{'' if row['converged'] else ' (not converged)'}, "
-                     f"{_number(row['step_cost_pairs'])} pairs per step, {memory}; on this machine "
+                     f"{_number(row['step_cost_pairs'], 3)} pairs per step, {memory}; on this machine "
                      f"{_number(row['seconds'], 3)} s")
     return Row(check, "; ".join(parts) + f" ({source.machine()})", source.citation())
 
@@ -395,7 +395,7 @@ def compiled_passes_row(root: Path) -> Row:
         root, "RMD with the compiled passes (numba backend) vs the same passes in numpy (scipy backend), same solve",
         "numpy_passes_seconds",
         lambda row: (f"{_speed_ratio(row['numpy_passes_seconds'] / row['seconds'])}, "
-                     f"{_number(row['step_cost_pairs'])} against {_number(row['numpy_passes_step_cost_pairs'])} "
+                     f"{_number(row['step_cost_pairs'], 3)} against {_number(row['numpy_passes_step_cost_pairs'], 3)} "
                      f"pairs per step, {row['steps']} / {row['numpy_passes_steps']} steps"))
 
 
