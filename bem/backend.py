@@ -34,6 +34,7 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.util
+import inspect
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Callable
@@ -314,7 +315,8 @@ def get_backend(backend: ArrayBackend | str | None = None, workers: int = -1) ->
     ------
     ValueError
         An unknown name (the message lists the registered ones), an object that is not an
-        :class:`ArrayBackend`, or a factory that does not return one.
+        :class:`ArrayBackend`, a factory that does not return one, or transforms without the
+        ``out`` argument of :meth:`ArrayBackend.rfft2` and :meth:`ArrayBackend.irfft2`.
     """
     if backend is None:
         backend = _default_name()
@@ -330,8 +332,19 @@ def get_backend(backend: ArrayBackend | str | None = None, workers: int = -1) ->
         if not isinstance(built, ArrayBackend):
             raise ValueError(f"backend {backend!r}: its factory returned a {type(built).__name__}, "
                              f"not a bem.backend.ArrayBackend")
-        return built
+        return _checked_transforms(built)
     if not isinstance(backend, ArrayBackend):
         raise ValueError(f"backend must be one of {tuple(_REGISTRY)} or a bem.backend.ArrayBackend, "
                          f"got a {type(backend).__name__}")
+    return _checked_transforms(backend)
+
+
+def _checked_transforms(backend: ArrayBackend) -> ArrayBackend:
+    """``backend``, after checking that its transforms take the output array (``out``) of the interface."""
+    for name, arguments in (("rfft2", "field, out"), ("irfft2", "spectrum, shape, out")):
+        try:
+            inspect.signature(getattr(backend, name)).bind(*arguments.split(", "))
+        except TypeError:
+            raise ValueError(f"backend {type(backend).__name__}: {name} must take ({arguments}=None), the "
+                             f"signature of bem.backend.ArrayBackend.{name} (out: the array to write into)") from None
     return backend

@@ -292,3 +292,17 @@ def test_scipys_binding_is_used_where_it_matches_scipy_fft():
     """The check at import accepted the binding of the installed scipy (else the fallback above runs
     and the solver's steps allocate their transforms' outputs again: this test says so)."""
     assert bem.backend._POCKETFFT is not None
+
+
+class BackendWithoutOut(NumpyBackend):
+    """A backend written for the interface before ``out`` (a user's own, say)."""
+
+    def rfft2(self, field):
+        return np.fft.rfft2(field)
+
+
+@pytest.mark.parametrize("how", ["object", "name"])
+def test_a_backend_whose_transforms_take_no_out_is_refused_by_name(how, monkeypatch):
+    monkeypatch.setitem(bem.backend._REGISTRY, "without-out", BackendWithoutOut)
+    with pytest.raises(ValueError, match=r"BackendWithoutOut: rfft2 must take \(field, out=None\)"):
+        get_backend(BackendWithoutOut() if how == "object" else "without-out")
