@@ -136,6 +136,7 @@ def _wall_forces(gap, demand, offset, release, free, force):
 
 @compile_pass
 def _wall_move(gap, velocity, momentum, force, free):
+    # selects, not a branch around the stores of a stopped node: with the branch the loop stays scalar
     rows, columns = gap.shape
     sums = np.zeros((rows, 3))
     for row in prange(rows):
@@ -144,14 +145,15 @@ def _wall_move(gap, velocity, momentum, force, free):
             step = np.float64(velocity[row, column])
             moved = gap[row, column] + step
             stop = free[row, column] & (moved < 0.0)
-            if stop:
-                moved, step = 0.0, 0.0
-                velocity[row, column] = 0.0
-                momentum[row, column] = 0.0
+            moved = 0.0 if stop else moved
+            step = 0.0 if stop else step
+            held_momentum = momentum.dtype.type(0.0) if stop else momentum[row, column]
             gap[row, column] = moved
+            velocity[row, column] = step
+            momentum[row, column] = held_momentum
             stopped += stop
             velocity_force += step * np.float64(force[row, column])
-            velocity_momentum += step * np.float64(momentum[row, column])
+            velocity_momentum += step * np.float64(held_momentum)
         sums[row, 0], sums[row, 1], sums[row, 2] = stopped, velocity_force, velocity_momentum
     return sums
 
