@@ -25,8 +25,10 @@ same process:
   as a ratio to the hard-wall time;
 * optionally tamaas' Polonsky-Keer-Rey solver on the same surface and load, where tamaas is
   installed (seconds as a ratio to the RMD solve, contact-area difference);
-* the peak resident memory next to the estimate of :func:`bem.memory.solver_bytes` for the
-  solvers the child builds (where ``bem.memory`` exists).
+* the peak resident memory of the process once the default solve is done, before any of the
+  optional solvers, next to the estimate of :func:`bem.memory.solver_bytes` for that solver
+  (where ``bem.memory`` exists); the peak includes the interpreter, the imported libraries and
+  the surface.
 
 Every time per step is reported as a ratio to the fastest float64 FFT pair of the same child
 (``step/pair``; the double-precision solve as ``f64 step/pair``), so that rows measured on a
@@ -80,20 +82,14 @@ OPTIONAL_SIZES = (4096, 8192)  # beyond the default sizes; 8192 x 8192 needs abo
 MIB = 2.0**20
 
 
-def memory_estimate_mib(n: int, with_double: bool) -> float | None:
-    """Peak MiB that ``bem.memory.solver_bytes`` predicts for the child's solvers (None without the module).
-
-    The mixed-precision hard-wall solver under load control, and the double-precision one alive
-    beside it when the child also runs that.
-    """
+def memory_estimate_mib(n: int) -> float | None:
+    """Peak MiB that ``bem.memory.solver_bytes`` predicts for the default solver (mixed precision,
+    hard wall, load control), or None without the module."""
     try:
         from bem.memory import solver_bytes
     except ImportError:
         return None
-    estimate = solver_bytes(n, "mixed", "pressure")
-    if with_double:
-        estimate += solver_bytes(n, "double", "pressure")
-    return estimate / MIB
+    return solver_bytes(n, "mixed", "pressure") / MIB
 
 
 def tamaas_row(surface, solid, pressure) -> dict:
@@ -215,7 +211,9 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool, with_tama
         "setup_seconds": setup, "fft_pair_seconds": pair, "step_cost_pairs": seconds / steps / pair,
         "fft_calls": fft_calls, "fft_share": fft_seconds / profiled_seconds,  # both from the profiled solve
         "area_fraction": state.area_fraction, "residual": state.residual,
-        "estimate_mib": memory_estimate_mib(n, with_double), "backend": repr(get_backend()),
+        "estimate_mib": memory_estimate_mib(n), "backend": repr(get_backend()),
+        # the default solve's peak, before the optional solvers add theirs
+        "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
     if with_numpy_passes:
         numpy_solver = RMDSolver(surface, solid, backend="scipy")
@@ -254,7 +252,6 @@ def run_child(n: int, with_cg: bool, with_lj: bool, with_double: bool, with_tama
         )
     if with_tamaas:
         result.update(tamaas_row(surface, solid, pressure))
-    result["peak_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return result
 
 
