@@ -25,7 +25,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from persson.validation import require_positive
+from persson.validation import positive_scalar
 
 from .rules import CONTACT_STRESS_FRACTION, HardWallRule, SmoothWallRule
 
@@ -115,8 +115,8 @@ class LennardJonesWall:
     range: float = 5e-9
 
     def __post_init__(self):
-        require_positive("energy", self.energy, "J/m^2")
-        require_positive("range", self.range, "m")
+        object.__setattr__(self, "energy", positive_scalar("energy", self.energy, "J/m^2"))
+        object.__setattr__(self, "range", positive_scalar("range", self.range, "m"))
 
     def rule(self, kernel, hardness: float | None, dtype) -> SmoothWallRule:
         """The smooth-law rule (:class:`bem.rules.SmoothWallRule`) on the kernel's grid."""

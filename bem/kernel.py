@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from persson.validation import require_methods
+
 from .backend import ArrayBackend, get_backend
 from .surface import wavevector_magnitudes
 
@@ -85,6 +87,7 @@ class SpectralKernel:
             Another backend: an object (then ``workers`` is not used) or a registered name
             (:data:`bem.backend.BACKENDS`, built with ``workers`` threads).
         """
+        require_methods("solid", solid, ("compliance",), "an elastic solid (persson.solids, e.g. persson.HalfSpace)")
         shape = (int(shape[0]), int(shape[1]))
         size = (float(size[0]), float(size[1]))
         q = wavevector_magnitudes(shape, size)

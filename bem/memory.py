@@ -37,7 +37,12 @@ _CGROUP_LIMITS = (  # (limit, usage) of the process's memory cgroup, v2 then v1
 
 def _grid(shape) -> tuple[int, int]:
     """``(N, H)``: nodes of the grid and entries of its ``rfft2`` half spectrum."""
-    rows, columns = (int(shape), int(shape)) if isinstance(shape, numbers.Integral) else map(int, shape)
+    if isinstance(shape, numbers.Integral):
+        shape = (shape, shape)
+    if isinstance(shape, (str, bytes)) or len(shape) != 2 or not all(
+            isinstance(side, numbers.Integral) and not isinstance(side, bool) and side >= 1 for side in shape):
+        raise ValueError(f"shape must be nodes per axis: an int >= 1 or two of them, got {shape!r}")
+    rows, columns = int(shape[0]), int(shape[1])
     return rows * columns, rows * (columns // 2 + 1)
 
 

@@ -351,6 +351,9 @@ class RMDSolver:
         if not isinstance(surface, Surface):
             raise ValueError(f"surface must be a bem.surface.Surface, got {type(surface).__name__}")
         surface.require_periodic()  # a measured map must be made periodic explicitly (bem.periodic)
+        if isinstance(interaction, type):
+            raise TypeError(f"interaction must be an instance, e.g. HardWall(); got the class {interaction.__name__} "
+                            f"(call it: {interaction.__name__}(...))")
         if not (isinstance(interaction, InteractionLaw) or callable(getattr(interaction, "rule", None))):
             raise ValueError("interaction must be HardWall(), have stress(u) and stress_derivative(u) (Pa, Pa/m), "
                              f"or a rule(kernel, hardness, dtype) method; got {type(interaction).__name__}")
@@ -473,6 +476,7 @@ class RMDSolver:
             if separations.ndim != 1 or separations.size == 0:
                 raise ValueError("separations must be a non-empty 1-D sequence of mean separations (m)")
             require_positive("separations", separations, "m")
+        self._check_run(tol, max_steps, initial)
         return self._approach_steps(separations, target_area, progress, tol, max_steps, initial)
 
     def _approach_steps(self, separations, target_area, progress, tol, max_steps, initial) -> Iterator[ContactState]:
@@ -497,14 +501,18 @@ class RMDSolver:
 
     # --- implementation ----------------------------------------------------------------------
 
-    def _run(self, control, tol, max_steps, initial, raise_on_failure) -> ContactState:
+    def _check_run(self, tol, max_steps, initial) -> None:
+        """Raise unless ``tol`` > 0, ``max_steps`` an int >= 1 and ``initial`` None or a state on the grid."""
         require_positive("tol", tol)
-        if not isinstance(max_steps, numbers.Integral) or max_steps < 1:
+        if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
             raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
+        if initial is not None and (not isinstance(initial, ContactState) or initial.shape != self._kernel.shape):
+            raise ValueError(f"initial must be a ContactState on the {self._kernel.shape} grid")
+
+    def _run(self, control, tol, max_steps, initial, raise_on_failure) -> ContactState:
+        self._check_run(tol, max_steps, initial)
         kernel = self._kernel
         if initial is not None:
-            if not isinstance(initial, ContactState) or initial.shape != kernel.shape:
-                raise ValueError(f"initial must be a ContactState on the {kernel.shape} grid")
             plastic = initial.plastic_displacement
             heights = self._heights - (plastic - np.mean(plastic))
         else:

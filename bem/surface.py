@@ -57,7 +57,7 @@ def _as_heights(heights) -> np.ndarray:
         array = np.asarray(heights)
     except ValueError:  # ragged nested sequences
         raise ValueError("heights must be a 2-D array (m) whose rows have equal lengths") from None
-    if array.dtype.kind not in "biuf":
+    if array.dtype.kind not in "iuf":  # not bool: True is no height
         raise ValueError(f"heights must be real numbers (m), got an array of dtype {array.dtype}")
     return np.array(array, dtype=float)  # always a copy
 
@@ -396,6 +396,11 @@ def random_surface(psd, n, size, rng, random_amplitudes: bool = False, sampling:
                   else _point_sampled_psd(psd, wavevector_magnitudes(shape, lengths)))
     if not np.all(np.isfinite(psd_values)) or np.any(psd_values < 0):
         raise ValueError("psd must return finite values >= 0 m^4 on the grid wavevectors")
+    if not np.any(psd_values > 0):
+        q = wavevector_magnitudes(shape, lengths)
+        raise ValueError(f"psd is zero at every wavevector of the grid ({float(np.min(q[q > 0])):.4g} to "
+                         f"{float(np.max(q)):.4g} 1/m): an empty spectrum, or one outside the grid's band, "
+                         "makes a flat surface")
     modulus = np.sqrt(psd_values * (2.0 * np.pi) ** 2 / (lengths[0] * lengths[1]))
 
     noise = backend.rfft2(generator.standard_normal(shape))
@@ -499,7 +504,11 @@ def sinusoid(amplitude: float, wavelength: float, n, size=None) -> Surface:
         raise ValueError(
             f"size[0] must be a whole number (>= 1) of wavelengths for a periodic cell, got "
             f"size[0]/wavelength = {periods!r}")
-    x = np.arange(shape[0]) * (lengths[0] / shape[0])
+    spacing = lengths[0] / shape[0]
+    if wavelength < 2.0 * spacing:  # shorter waves alias to a longer one on the grid
+        raise ValueError(f"wavelength must be >= 2 grid spacings along axis 0 (2 size[0]/n = {2.0 * spacing!r} m), "
+                         f"got {wavelength!r} m")
+    x = np.arange(shape[0]) * spacing
     profile = amplitude * np.cos(2.0 * np.pi * x / wavelength)
     heights = np.repeat(profile[:, None], shape[1], axis=1)
     metadata = {"generator": "sinusoid", "amplitude": float(amplitude), "wavelength": float(wavelength)}

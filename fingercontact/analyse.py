@@ -19,6 +19,9 @@ Every file is written through :func:`persson.files.atomic_write`.
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -210,8 +213,20 @@ def _bem_surface(topography, options: AnalysisOptions):
     return surface if surface.shape == (options.bem, options.bem) else surface.resampled(options.bem)
 
 
+OUTPUT_FILES = ("psd.csv", "psd.png", "meanfield.csv", "meanfield.png", "bem_maps.png", "bem_fields.npz",
+                "summary.json")
+"""The files :func:`analyse` writes; ``summary.json`` is published last (its presence marks a complete analysis)."""
+
+
 def analyse(path, output_dir, options: AnalysisOptions = AnalysisOptions()) -> dict:
     """Run the whole analysis of one topography file; write the outputs; return the summary.
+
+    Every option is checked before anything is written.  The outputs are written into a hidden
+    folder inside ``output_dir`` and moved into place only when the whole analysis has succeeded,
+    replacing those of an earlier analysis (an output this run does not make, such as the BEM
+    maps without ``bem``, is removed): a failed or interrupted run leaves the folder as it was, and
+    a folder never mixes the files of two runs (a process killed outright leaves its hidden
+    ``.analyse-*`` folder behind, nothing else).
 
     Parameters
     ----------
@@ -220,7 +235,7 @@ def analyse(path, output_dir, options: AnalysisOptions = AnalysisOptions()) -> d
     output_dir : str or os.PathLike
         Folder for the outputs (created if missing): ``psd.png``, ``psd.csv``, ``meanfield.png``,
         ``meanfield.csv``, ``bem_maps.png`` and ``bem_fields.npz`` (with a BEM solve) and
-        ``summary.json``.
+        ``summary.json`` (:data:`OUTPUT_FILES`).
     options : AnalysisOptions
         Everything else (units, pressures in Pa, voltage in V, grid, seed).
 
@@ -228,25 +243,64 @@ def analyse(path, output_dir, options: AnalysisOptions = AnalysisOptions()) -> d
     -------
     dict
         The content of ``summary.json``.
+
+    Raises
+    ------
+    ValueError
+        An option out of its range (named), or a file that cannot be read as a topography.
     """
-    timings = {}
     start = time.perf_counter()
+    pressures, nominal = _checked_options(options)
     output = Path(output_dir)
     output.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".analyse-", dir=output))
+    try:
+        summary = _analyse_into(staging, path, options, pressures, nominal, start)
+        _publish(staging, output)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return summary
+
+
+def _checked_options(options: AnalysisOptions) -> tuple[np.ndarray, float]:
+    """The pressures (Pa) and the nominal pressure (Pa) after checking every option of ``options``."""
     pressures = np.asarray(options.pressures, dtype=float)
     persson.validation.require_positive("pressures", pressures, "Pa")
     if options.voltage < 0 or not np.isfinite(options.voltage):
         raise ValueError(f"voltage must be a finite amplitude >= 0 V, got {options.voltage!r}")
+    persson.validation.require_choice("mode", options.mode, ("ac", "dc"))
     if options.periodisation not in periodic_choices():
         raise ValueError(f"periodisation must be one of {periodic_choices()}, got {options.periodisation!r}")
     if options.solid not in SOLIDS:
         raise ValueError(f"solid must be one of {sorted(SOLIDS)}, got {options.solid!r}")
     if isinstance(options.bem, bool) or not isinstance(options.bem, (int, np.integer)) or (0 < options.bem < 16) or options.bem < 0:
         raise ValueError(f"bem must be 0 (no BEM) or a grid of >= 16 nodes per axis, got {options.bem!r}")
+    if isinstance(options.seed, bool) or not isinstance(options.seed, (int, np.integer)) or options.seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {options.seed!r}")
+    if not (isinstance(options.tol, (int, float, np.floating)) and 0 < options.tol < 1):
+        raise ValueError(f"tol must be a relative tolerance in (0, 1), got {options.tol!r}")
     nominal = float(options.nominal_pressure) if options.nominal_pressure is not None else \
         float(np.sqrt(pressures.min() * pressures.max()))
     persson.validation.require_positive("nominal_pressure", nominal, "Pa")
+    return pressures, nominal
 
+
+def _publish(staging: Path, output: Path) -> None:
+    """Move the finished outputs from ``staging`` into ``output``: the old summary is removed first
+    and the new one moved last, so that a summary never stands beside another run's files."""
+    (output / "summary.json").unlink(missing_ok=True)
+    for name in OUTPUT_FILES[:-1]:
+        if (staging / name).exists():
+            os.replace(staging / name, output / name)
+        else:
+            (output / name).unlink(missing_ok=True)
+    os.replace(staging / "summary.json", output / "summary.json")
+
+
+def _analyse_into(output: Path, path, options: AnalysisOptions, pressures: np.ndarray, nominal: float,
+                  start: float) -> dict:
+    """The analysis of :func:`analyse`, its files written into ``output``; returns the summary."""
+    timings = {}
     topography = persson.read_topography(path, size=options.size, unit=options.unit, xy_unit=options.xy_unit,
                                          periodic=options.periodic)
     timings["read_s"] = time.perf_counter() - start
@@ -330,7 +384,8 @@ def analyse(path, output_dir, options: AnalysisOptions = AnalysisOptions()) -> d
                      "h_rms_m": float(measured.h_rms()), "rms_slope": float(measured.rms_slope()),
                      "fit": {"hurst": fit.psd.hurst, "q_rolloff_per_m": fit.psd.q_rolloff,
                              "q_min_per_m": fit.psd.q_min, "q_cutoff_per_m": fit.psd.q_cutoff, "C0_m4": fit.psd.C0,
-                             "has_rolloff": fit.has_rolloff, "residual_log10": fit.residual}},
+                             "has_rolloff": fit.has_rolloff, "hurst_at_bound": fit.hurst_at_bound,
+                             "residual_log10": fit.residual}},
         "mean_field_at_nominal": {name: {"area_fraction": s.area_fraction, "mean_separation_m": s.mean_separation,
                                          "effective_pressure_pa": s.effective_pressure}
                                   for name, s in at_nominal.items()},

@@ -94,7 +94,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     spectrum, nominal = summary["spectrum"], summary["mean_field_at_nominal"]
     print(f"{parsed.file.name}: h_rms {summary['topography']['rms_height_m']:.3g} m, fit H = "
-          f"{spectrum['fit']['hurst']:.3f} (residual {spectrum['fit']['residual_log10']:.3f} in log10)")
+          f"{spectrum['fit']['hurst']:.3f}{' (at the bound of the model)' if spectrum['fit']['hurst_at_bound'] else ''} "
+          f"(residual {spectrum['fit']['residual_log10']:.3f} in log10)")
     for name, result in nominal.items():
         line = f"  mean field {name:>3}: A/A0 = {result['area_fraction']:.4g}, u = {result['mean_separation_m']:.4g} m"
         if summary["bem"] is not None:

@@ -79,6 +79,7 @@ class DielectricLayer:
             Drive frequency ``f = omega / 2 pi`` in Hz.  ``None`` or 0 means the quasi-static
             limit (a conducting layer is short-circuited), ``numpy.inf`` the high-frequency limit.
         """
+        frequency = _drive_frequency(frequency)
         if self.conductivity == 0.0:
             return complex(self.thickness / self.permittivity)
         if frequency is None or frequency == 0:
@@ -88,6 +89,18 @@ class DielectricLayer:
         omega = 2.0 * np.pi * frequency
         eps_complex = self.permittivity - 1j * self.conductivity / (omega * VACUUM_PERMITTIVITY)
         return self.thickness / eps_complex
+
+
+def _drive_frequency(frequency) -> float | None:
+    """``frequency`` (Hz) as a float after checking it is None or one real number >= 0 (``numpy.inf``
+    allowed: the high-frequency limit); NaN, a negative value, a bool or a string is refused."""
+    if frequency is None:
+        return None
+    value = real_scalar("frequency", frequency, "Hz")
+    if not value >= 0:
+        raise ValueError(f"frequency must be >= 0 Hz (numpy.inf for the high-frequency limit) or None, "
+                         f"got {describe(frequency)}")
+    return value
 
 
 def electrical_thickness(layers: Sequence[DielectricLayer], frequency: float | None = None) -> complex:
@@ -101,6 +114,7 @@ def electrical_thickness(layers: Sequence[DielectricLayer], frequency: float | N
         Drive frequency in Hz; see :meth:`DielectricLayer.electrical_thickness`.
     """
     layers = _check_layers(layers)
+    frequency = _drive_frequency(frequency)
     return complex(sum(layer.electrical_thickness(frequency) for layer in layers))
 
 
@@ -160,14 +174,13 @@ class Electroadhesion:
     def __post_init__(self):
         voltage = real_scalar("voltage", self.voltage, "V")
         require_finite("voltage", voltage, "V")
+        # kept as the checked float: a numpy integer or float16 voltage would overflow in V**2
+        object.__setattr__(self, "voltage", voltage)
         require_choice("mode", self.mode, sorted(_MODE_FACTORS))
         if (self.h0 is None) == (self.dielectric_layers is None):
             raise ValueError("give exactly one of h0 (m) and dielectric_layers, got "
                              f"h0={describe(self.h0)} and dielectric_layers={describe(self.dielectric_layers)}")
-        if self.frequency is not None:
-            frequency = real_scalar("frequency", self.frequency, "Hz")
-            if not frequency >= 0:
-                raise ValueError(f"frequency must be >= 0 Hz or None, got {describe(self.frequency)}")
+        object.__setattr__(self, "frequency", _drive_frequency(self.frequency))
         if self.dielectric_layers is not None:
             layers = _check_layers(self.dielectric_layers)
             object.__setattr__(self, "dielectric_layers", layers)

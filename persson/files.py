@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -23,7 +24,8 @@ def atomic_write(path, mode: str = "w", **open_kwargs):
     Parameters
     ----------
     path : str or os.PathLike
-        The final file.  Its directory must exist.
+        The final file.  Its directory must exist.  An existing file keeps its permissions (a new
+        one gets ``rw-r--r--``); a symbolic link stays a link and the file it points to is replaced.
     mode : {"w", "wb"}
         Text or binary writing.
     **open_kwargs
@@ -46,7 +48,11 @@ def atomic_write(path, mode: str = "w", **open_kwargs):
     """
     if mode not in ("w", "wb"):
         raise ValueError(f"mode must be 'w' or 'wb', got {mode!r}")
-    path = Path(path)
+    path = Path(os.path.realpath(path))  # through a symbolic link: the link stays, its target is replaced
+    try:
+        permissions = stat.S_IMODE(os.stat(path).st_mode)  # a rewritten file keeps its permissions
+    except FileNotFoundError:
+        permissions = 0o644
     if mode == "w":
         open_kwargs.setdefault("encoding", "utf-8")
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -55,7 +61,7 @@ def atomic_write(path, mode: str = "w", **open_kwargs):
             yield handle
             handle.flush()
             os.fsync(handle.fileno())
-        os.chmod(tmp, 0o644)
+        os.chmod(tmp, permissions)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

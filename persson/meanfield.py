@@ -66,6 +66,7 @@ _ROOT_RTOL = 1e-12  # relative tolerance of the self-consistent effective pressu
 _CLEAR_SIGN = 0.05  # a residual estimated from a sweep's table has a sure sign beyond 5 % of the attraction
 _MONOTONE_SLACK = 1e-9  # relative slack of the bounds of monotone_scan
 _RESOLVED_ATTRACTION = 1e-6  # <sigma_adh>(p0) / p0 above which r(p0) > 0 is taken from the table
+_SCAN_WIDTH = 1e-9  # relative width of [p0, p0 + sup sigma] below which the root is p0 + <sigma_adh>(p0), not scanned
 _INTERPOLATION_SAMPLES = 8  # most recent samples of each inverse-interpolation guess of refine_root
 
 SWEEP_COLUMNS = ("pressure_pa", "effective_pressure_pa", "mean_adhesive_stress_pa", "area_fraction",
@@ -596,8 +597,10 @@ class MeanFieldSolution:
     def _adhesive_stress_density(self, law, stress: np.ndarray):
         u = law.separation_at_stress(stress)
         valid = np.isfinite(u) & (stress > 0) & (stress < law.max_stress)
-        u = np.where(valid, u, 1.0)
-        return np.where(valid, self.separation_distribution.pdf(u) / np.abs(law.stress_derivative(u)), 0.0)[()]
+        pdf = np.where(valid, self.separation_distribution.pdf(np.where(valid, u, 1.0)), 0.0)
+        # far in the tail (tiny stresses) P_u is 0 where dsigma/du under- or overflows: density 0, not 0/0
+        held = pdf > 0
+        return np.where(held, pdf / np.abs(law.stress_derivative(np.where(held, u, 1.0))), 0.0)[()]
 
     def stress_contribution(self, log10_stress):
         """The SI's ``S(x) = ln(10) sigma^2 P_sigma(sigma)`` with ``x = log10(sigma / Pa)``, in Pa.
@@ -616,7 +619,8 @@ class MeanFieldSolution:
         representable = np.isfinite(stress)  # beyond 1e308 Pa: far above max_stress, density 0
         stress = np.where(representable, stress, 0.0)
         density = self._adhesive_stress_density(law, stress)
-        return np.where(representable, np.log(10.0) * stress**2 * density, 0.0)[()]
+        stress = np.where(density > 0, stress, 0.0)  # above max_stress or far in the tail: S = 0
+        return (np.log(10.0) * stress**2 * density)[()]
 
 
 @dataclass(frozen=True, eq=False)
@@ -796,7 +800,7 @@ class MeanField:
             ``lower + span``).
         """
         upper = min(lower + span + max(float(np.max(law.stress(_STRESS_PROBE))) for law in laws), self._ceiling())
-        if not upper > lower + span:
+        if not upper > (lower + span) * (1.0 + _SCAN_WIDTH):
             return [None] * len(laws)
         scan = log_scan(lower, upper, self.scan_step)
         stresses = np.column_stack(thread_map(lambda p: self._state(p).adhesive_stresses(laws), scan, workers))
@@ -818,6 +822,10 @@ class MeanField:
             return nominal + attraction(pressure) - pressure
 
         upper = min(nominal + float(np.max(law.stress(_STRESS_PROBE))), self._ceiling())
+        if not upper > nominal * (1.0 + _SCAN_WIDTH):
+            # too narrow to scan (an attraction below 1e-9 p0, or p0 at the hardness): one fixed-point
+            # step, exact to (sup sigma / p0)^2 relative, since <sigma_adh> varies on the scale of p
+            return [Root(max(nominal, min(nominal + attraction(nominal), upper)), True)]
         if table is None:
             points = log_scan(nominal, upper, self.scan_step)
             if _nonincreasing(law):

@@ -10,6 +10,7 @@ search is deterministic and has no starting point to choose.
 """
 from __future__ import annotations
 
+import warnings
 from typing import NamedTuple
 
 import numpy as np
@@ -37,6 +38,10 @@ class SelfAffineFit(NamedTuple):
         The binned spectrum fitted (m^4).
     has_rolloff : bool
         False if the best fit is a pure power law (``q_rolloff == q_min``).
+    hurst_at_bound : bool
+        True if the least-squares slope lay outside the model's range and H is held at a bound
+        (1: the data fall faster than ``q^-4``; 1e-3: nearly as slowly as ``q^-2``); a warning
+        says so too.
     """
 
     psd: SelfAffinePSD
@@ -44,10 +49,11 @@ class SelfAffineFit(NamedTuple):
     q: np.ndarray
     C: np.ndarray
     has_rolloff: bool
+    hurst_at_bound: bool = False
 
 
-def _fit_given_rolloff(x: np.ndarray, y: np.ndarray, x_r: float) -> tuple[float, float, float]:
-    """Best ``(ln C0, H, sse)`` for ``y = ln C0 - 2 (1 + H) max(x - x_r, 0)``, H in [1e-3, 1]."""
+def _fit_given_rolloff(x: np.ndarray, y: np.ndarray, x_r: float) -> tuple[float, float, float, float]:
+    """Best ``(ln C0, H, sse, H unbounded)`` for ``y = ln C0 - 2 (1 + H) max(x - x_r, 0)``, H in [1e-3, 1]."""
     ramp = np.maximum(x - x_r, 0.0)
     if np.any(ramp > 0):
         design = np.column_stack((np.ones_like(x), ramp))
@@ -55,11 +61,12 @@ def _fit_given_rolloff(x: np.ndarray, y: np.ndarray, x_r: float) -> tuple[float,
         hurst = -slope / 2.0 - 1.0
     else:
         hurst = 1.0
+    unbounded = float(hurst)
     hurst = float(np.clip(hurst, _SMALLEST_HURST, 1.0))
     slope = -2.0 * (1.0 + hurst)
     intercept = float(np.mean(y - slope * ramp))
     sse = float(np.sum((y - intercept - slope * ramp) ** 2))
-    return intercept, hurst, sse
+    return intercept, hurst, sse, unbounded
 
 
 def fit_self_affine(psd: TabulatedPSD, q_lo: float | None = None, q_hi: float | None = None,
@@ -93,9 +100,14 @@ def fit_self_affine(psd: TabulatedPSD, q_lo: float | None = None, q_hi: float | 
         raise ValueError("the spectrum is 0 in a bin of the fitted range; a self-affine fit needs C > 0 (m^4)")
     x, y = np.log(binned.q), np.log(binned.C)
     trials = range(x.size - 2) if rolloff else range(1)  # a roll-off leaves >= 2 points on the power law
-    intercept, hurst, sse, k = min((_fit_given_rolloff(x, y, x[k]) + (k,) for k in trials), key=lambda item: item[2])
+    intercept, hurst, sse, unbounded, k = min((_fit_given_rolloff(x, y, x[k]) + (k,) for k in trials),
+                                              key=lambda item: item[2])
+    at_bound = unbounded != hurst
+    if at_bound:
+        warnings.warn(f"the fitted spectrum falls as q^{-2.0 * (1.0 + unbounded):.3g} above the roll-off, outside the "
+                      f"self-affine model's q^-2 .. q^-4 (0 < H <= 1): H is held at {hurst:g}", stacklevel=2)
     q_r = float(binned.q[k])
     fitted = SelfAffinePSD(hurst=hurst, q_rolloff=q_r, q_cutoff=float(binned.q[-1]), q_min=float(binned.q[0]),
                            C0=float(np.exp(intercept)))
     residual = float(np.sqrt(sse / x.size) / np.log(10.0))
-    return SelfAffineFit(fitted, residual, binned.q.copy(), binned.C.copy(), bool(q_r > binned.q[0]))
+    return SelfAffineFit(fitted, residual, binned.q.copy(), binned.C.copy(), bool(q_r > binned.q[0]), at_bound)

@@ -28,8 +28,8 @@ from numbers import Integral
 
 import numpy as np
 
-from .validation import (positive_array, require_finite, require_finite_array, require_nonnegative,
-                         require_positive)
+from .validation import (numeric_array, positive_array, positive_scalar, real_scalar, require_finite,
+                         require_finite_array, require_nonnegative, require_positive)
 
 
 def _int_power(exponent: np.ndarray, log_ratio: np.ndarray) -> np.ndarray:
@@ -122,7 +122,7 @@ class _PowerLawSpectrum:
 
     def __call__(self, q):
         """C(q) in m^4 for wavenumbers ``q`` (1/m, >= 0, any array shape); 0 outside the band."""
-        q = np.asarray(q, dtype=float)
+        q = np.asarray(numeric_array("q", q, "1/m"), dtype=float)
         if q.size:
             require_nonnegative("q", q, "1/m")
         return self._pieces.value(q)[()]
@@ -232,15 +232,15 @@ class SelfAffinePSD(_PowerLawSpectrum):
 
     def __init__(self, hurst: float, q_rolloff: float, q_cutoff: float, q_min: float | None = None,
                  C0: float | None = None, h_rms: float | None = None, rms_slope: float | None = None):
+        hurst = real_scalar("hurst", hurst)
         require_finite("hurst", hurst)
         if not 0 < hurst <= 1:
             raise ValueError(f"hurst must be in (0, 1], got {hurst!r}")
-        require_positive("q_rolloff", q_rolloff, "1/m")
-        require_positive("q_cutoff", q_cutoff, "1/m")
+        q_rolloff = positive_scalar("q_rolloff", q_rolloff, "1/m")
+        q_cutoff = positive_scalar("q_cutoff", q_cutoff, "1/m")
         if q_cutoff <= q_rolloff:
             raise ValueError(f"q_cutoff must be > q_rolloff = {q_rolloff!r} 1/m, got {q_cutoff!r}")
-        q_min = q_rolloff if q_min is None else q_min
-        require_positive("q_min", q_min, "1/m")
+        q_min = q_rolloff if q_min is None else positive_scalar("q_min", q_min, "1/m")
         if q_min > q_rolloff:
             raise ValueError(f"q_min must be <= q_rolloff = {q_rolloff!r} 1/m, got {q_min!r}")
 
@@ -495,7 +495,7 @@ def psd_from_heights(heights, size, n_bins: int | None = None, corners: str = "d
     TabulatedPSD
         q in 1/m, C in m^4.
     """
-    h = np.asarray(heights, dtype=float)
+    h = np.asarray(numeric_array("heights", heights, "m"), dtype=float)
     if h.ndim != 2 or min(h.shape) < 2:
         raise ValueError(f"heights must be a 2D array with at least 2 points per axis (m), "
                          f"got shape {h.shape}")

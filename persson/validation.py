@@ -231,6 +231,9 @@ def require_methods(name: str, value, methods: Iterable[str], kind: str, attribu
         Names of further (non-callable) attributes that must exist.
     """
     methods, attributes = tuple(methods), tuple(attributes)
+    if isinstance(value, type):  # the class where an instance is expected: its methods are unbound
+        raise TypeError(f"{name} must be {kind}, an instance; got the class {value.__name__} "
+                        f"(call it: {value.__name__}(...))")
     missing = [f"{method}()" for method in methods
                if not callable(value if method == "__call__" else getattr(value, method, None))]
     missing += [attribute for attribute in attributes if not hasattr(value, attribute)]
@@ -249,6 +252,8 @@ def as_rng(rng) -> np.random.Generator:
         return rng
     if rng is None:
         raise ValueError("rng must be an int seed or a numpy Generator (None is not reproducible)")
+    if isinstance(rng, (bool, np.bool_)):
+        raise TypeError(f"rng must be an int seed >= 0 or a numpy Generator, got {rng!r} (a bool)")
     return np.random.default_rng(rng)
 
 
@@ -258,7 +263,7 @@ def require_finite_array(name: str, value, unit: str = "") -> np.ndarray:
     Unlike :func:`require_finite`, the error message gives the shape and the number of bad
     entries instead of printing the array (a height map can hold millions of values).
     """
-    arr = np.asarray(value, dtype=float)
+    arr = np.asarray(numeric_array(name, value, unit), dtype=float)
     if arr.size == 0:
         raise ValueError(f"{name} must not be empty")
     bad = np.count_nonzero(~np.isfinite(arr))

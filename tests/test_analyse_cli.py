@@ -156,6 +156,36 @@ def test_bad_input_exits_2_naming_the_problem(map_file, tmp_path, capsys, argume
     assert message in capsys.readouterr().err
 
 
+def _contents(folder):
+    return {path.name: path.read_bytes() for path in folder.iterdir()}
+
+
+def test_a_failed_run_leaves_the_last_analysis_whole(map_file, tmp_path, capsys, monkeypatch):
+    """A late bad option or a failure half-way leaves the previous outputs as they were; a run
+    without BEM removes the BEM files of the last one, so that no folder mixes two runs."""
+    common = [str(map_file), "--size", "1mm", "--unit", "um", "--pressures", "1e3:1e5:3", "--output", str(tmp_path),
+              "--no-progress"]
+    assert main(["analyse", *common, "--bem", "16"]) == 0
+    before = _contents(tmp_path)
+    for bad in (["--seed", "-1"], ["--tol", "-1"], ["--tol", "nan"], ["--voltage", "300", "--mode", "rms"]):
+        assert main(["analyse", *common, "--bem", "16", *bad]) == 2
+        assert bad[0].lstrip("-") in capsys.readouterr().err
+        assert _contents(tmp_path) == before
+    from bem import solver as bem_solver
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the BEM failed half-way")
+
+    monkeypatch.setattr(bem_solver.RMDSolver, "solve_pressure", broken)
+    with pytest.raises(RuntimeError, match="half-way"):
+        main(["analyse", *common, "--bem", "16", "--voltage", "300"])  # the mean-field files were written by then
+    assert _contents(tmp_path) == before
+    monkeypatch.undo()
+    assert main(["analyse", *common, "--bem", "0"]) == 0
+    assert set(_contents(tmp_path)) == {"psd.png", "psd.csv", "meanfield.png", "meanfield.csv", "summary.json"}
+    assert json.loads((tmp_path / "summary.json").read_text())["bem"] is None
+
+
 def test_parse_pressures():
     np.testing.assert_allclose(parse_pressures("1e3:1e5:3"), [1e3, 1e4, 1e5])
     assert parse_pressures("2e4").tolist() == [2e4]

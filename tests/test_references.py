@@ -6,6 +6,7 @@ from scipy import integrate
 from bem.reference import hertz, westergaard
 from bem.reference.coated_sphere import CoatedSphere
 from bem.reference.polonsky_keer import compliance_grid, solve_hard_wall
+from bem.state import ConvergenceWarning
 from bem.surface import sinusoid, sphere
 from persson.solids import HalfSpace, Layer, LayeredSolid
 
@@ -361,7 +362,8 @@ def test_polonsky_keer_rejects_bad_input():
 def test_polonsky_keer_reports_non_convergence():
     surface = sinusoid(AMPLITUDE, WAVELENGTH, (64, 2))
     p_mean = westergaard.mean_pressure(0.3, AMPLITUDE, WAVELENGTH, E_STAR)
-    result = solve_hard_wall(surface, HalfSpace(E_STAR, 0.0), p_mean, max_iterations=2)
+    with pytest.warns(ConvergenceWarning, match="max_iterations = 2"):
+        result = solve_hard_wall(surface, HalfSpace(E_STAR, 0.0), p_mean, max_iterations=2)
     assert not result.converged and result.iterations == 2 and result.residual_history.shape == (2,)
 
 

@@ -27,6 +27,7 @@ rescaling of the load fights the conjugate gradients and the iteration may not c
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +36,7 @@ from scipy import optimize
 from persson.validation import require_integer, require_positive
 
 from ..backend import default_backend
+from ..state import ConvergenceWarning
 from ..surface import Surface, wavevector_magnitudes
 
 __all__ = ["HardWallSolution", "solve_hard_wall", "compliance_grid"]
@@ -149,6 +151,8 @@ def solve_hard_wall(surface: Surface, solid, mean_pressure: float, tol: float = 
     Returns
     -------
     HardWallSolution
+        With ``converged`` False (and a :class:`bem.state.ConvergenceWarning`) when
+        ``max_iterations`` ran out first.
     """
     require_positive("mean_pressure", mean_pressure, "Pa")
     require_positive("tol", tol)
@@ -204,6 +208,10 @@ def solve_hard_wall(surface: Surface, solid, mean_pressure: float, tol: float = 
             converged = True
             break
 
+    if not converged:
+        warnings.warn(f"Polonsky-Keer CG stopped at max_iterations = {max_iterations} with a relative pressure "
+                      f"change of {history[-1]:.3g} per iteration (tol = {tol:g}): the solution is not converged",
+                      ConvergenceWarning, stacklevel=2)
     contact = pressure > 0
     elastic = contact & (pressure < cap)
     displacement = displacement_of(pressure)
