@@ -353,7 +353,7 @@ def rmd_large_row(root: Path, name: str, check: str) -> Row:
     parts = []
     for row in rows:
         estimate = row.get("estimate_mib")
-        memory = (f"peak RSS {_number(row['peak_rss_mib'] / 1024, 3)} GiB"
+        memory = (f"peak RSS of the process after the solve {_number(row['peak_rss_mib'] / 1024, 3)} GiB"
                   + ("" if estimate is None else f" (bem.memory estimate {_number(estimate / 1024, 3)} GiB)"))
         parts.append(f"{_size(row['n'])}: {row['steps']} steps{'' if row['converged'] else ' (not converged)'}, "
                      f"{_number(row['step_cost_pairs'], 3)} pairs per step, {memory}; on this machine "

@@ -114,7 +114,7 @@ def test_large_rmd_rows_read_their_own_records_when_they_exist(empty_root):
             _rmd_results([_rmd_row(2048), _rmd_row(4096, steps=144, converged=False)]))
     row = readme_table.rmd_large_row(empty_root, "rmd_large", "x")
     assert row.check == "x, 2048² and 4096²"
-    assert "2048²: 40 steps, 5 pairs per step, peak RSS 2 GiB (bem.memory estimate 1.5 GiB)" in row.result
+    assert "2048²: 40 steps, 5 pairs per step, peak RSS of the process after the solve 2 GiB (bem.memory estimate 1.5 GiB)" in row.result
     assert "4096²: 144 steps (not converged)" in row.result
     assert readme_table.rmd_large_row(empty_root, "rmd_8192", "y").result.startswith("not recorded")
 
