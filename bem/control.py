@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from persson.validation import require_positive
+from persson.validation import positive_scalar
 
 from .surface import half_spectrum_weights
 
@@ -33,8 +33,7 @@ class LoadControl:
     balances_force = False  # balance() leaves the force as the rule formed it (force_offset is final)
 
     def __post_init__(self):
-        require_positive("mean_pressure", self.mean_pressure, "Pa")
-        object.__setattr__(self, "mean_pressure", float(self.mean_pressure))
+        object.__setattr__(self, "mean_pressure", positive_scalar("mean_pressure", self.mean_pressure, "Pa"))
 
     @property
     def target(self) -> float:
@@ -104,8 +103,7 @@ class DisplacementControl:
     balances_force = True  # balance() removes the mean force of the free nodes
 
     def __post_init__(self):
-        require_positive("mean_separation", self.mean_separation, "m")
-        object.__setattr__(self, "mean_separation", float(self.mean_separation))
+        object.__setattr__(self, "mean_separation", positive_scalar("mean_separation", self.mean_separation, "m"))
 
     @property
     def target(self) -> float:

@@ -120,7 +120,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from persson import __version__
-from persson.validation import require_positive
+from persson.validation import finite_array, positive_scalar, real_scalar, require_positive
 
 from .backend import ArrayBackend
 from .control import DisplacementControl, LoadControl
@@ -364,9 +364,8 @@ class RMDSolver:
         if electroadhesion is not None:
             check_electroadhesion(electroadhesion)
         if hardness is not None:
-            require_positive("hardness", hardness, "Pa")
-            hardness = float(hardness)
-        if not isinstance(workers, numbers.Integral) or workers == 0:
+            hardness = positive_scalar("hardness", hardness, "Pa")
+        if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers == 0:
             raise ValueError(f"workers must be a nonzero int (negative: all cores), got {workers!r}")
         if precision not in PRECISIONS:
             raise ValueError(f"precision must be one of {sorted(PRECISIONS)}, got {precision!r}")
@@ -462,7 +461,7 @@ class RMDSolver:
         initial : ContactState, optional
             Warm start of the first step.
         """
-        if target_area is not None and not 0 < target_area <= 1:
+        if target_area is not None and not 0 < real_scalar("target_area", target_area) <= 1:
             raise ValueError(f"target_area must be in (0, 1], got {target_area!r}")
         if separations is None:
             if not isinstance(n_steps, numbers.Integral) or n_steps < 2:
@@ -472,7 +471,7 @@ class RMDSolver:
                 raise ValueError("the default schedule needs a rough surface (max(h) > <h>); pass separations (m)")
             separations = first_contact * (1.0 - np.arange(1, n_steps) / n_steps)
         else:
-            separations = np.atleast_1d(np.asarray(separations, dtype=float))
+            separations = np.atleast_1d(finite_array("separations", separations, "m"))
             if separations.ndim != 1 or separations.size == 0:
                 raise ValueError("separations must be a non-empty 1-D sequence of mean separations (m)")
             require_positive("separations", separations, "m")

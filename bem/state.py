@@ -22,7 +22,7 @@ import numpy as np
 
 from persson.files import atomic_write
 from persson.provenance import build_info
-from persson.validation import require_nonnegative
+from persson.validation import real_scalar, require_nonnegative
 
 from .area import contact_perimeter_edges, perimeter_corrected_area_fraction
 from .backend import get_backend
@@ -281,6 +281,7 @@ class ContactState:
             FFT backend (an object or a registered name, :data:`bem.backend.BACKENDS`; default
             :func:`bem.backend.default_backend`).
         """
+        depth = real_scalar("depth", depth, "m")
         require_nonnegative("depth", depth, "m")
         q = wavevector_magnitudes(self.shape, self.size)
         nonzero = q > 0

@@ -28,8 +28,8 @@ from numbers import Integral
 
 import numpy as np
 
-from .validation import (numeric_array, positive_array, positive_scalar, real_scalar, require_finite,
-                         require_finite_array, require_nonnegative, require_positive)
+from .validation import (finite_array, numeric_array, positive_array, positive_scalar, real_scalar,
+                         require_finite, require_finite_array, require_nonnegative, require_positive)
 
 
 def _int_power(exponent: np.ndarray, log_ratio: np.ndarray) -> np.ndarray:
@@ -150,8 +150,8 @@ class _PowerLawSpectrum:
             Exact (closed-form) moment; shape of the broadcast band limits.
         """
         require_finite("order", order)
-        lo = self.q_min if q_lo is None else np.asarray(q_lo, dtype=float)
-        hi = self.q_max if q_hi is None else np.asarray(q_hi, dtype=float)
+        lo = self.q_min if q_lo is None else finite_array("q_lo", q_lo, "1/m")
+        hi = self.q_max if q_hi is None else finite_array("q_hi", q_hi, "1/m")
         require_nonnegative("q_lo", lo, "1/m")
         require_nonnegative("q_hi", hi, "1/m")
         if np.any(lo > hi):
@@ -318,7 +318,7 @@ class TabulatedPSD(_PowerLawSpectrum):
 
     def __post_init__(self):
         q = positive_array("q", self.q, "1/m")
-        c = np.asarray(self.C, dtype=float)
+        c = finite_array("C", self.C, "m^4")
         if q.ndim != 1 or q.size < 2:
             raise ValueError(f"q must be a 1D array of at least 2 wavenumbers (1/m), got shape {q.shape}")
         if c.shape != q.shape:

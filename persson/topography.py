@@ -21,7 +21,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .validation import require_finite_array, require_positive
+from .validation import real_scalar, require_finite_array, require_positive
 
 __all__ = ["DETRENDING", "LENGTH_UNITS", "MAX_RMS_HEIGHT", "MAX_RMS_SLOPE", "Topography",
            "check_plausible", "detrend", "parse_length", "unit_factor"]
@@ -66,7 +66,7 @@ def parse_length(text) -> float:
                              f"got {text!r}")
         value = float(match.group(1)) * (unit_factor(match.group(2)) if match.group(2) else 1.0)
     else:
-        value = float(text)
+        value = real_scalar("length", text, "m")
     require_positive("length", value, "m")
     return value
 

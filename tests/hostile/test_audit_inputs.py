@@ -26,6 +26,7 @@ from persson.electro import electrical_thickness
 from persson.files import atomic_write
 from persson.psd_fit import fit_self_affine
 from persson.spectrum import psd_from_heights
+from persson.topography import parse_length
 from persson.solids import HalfSpace
 from persson.validation import as_rng
 
@@ -116,7 +117,7 @@ def test_stress_contribution_is_zero_far_outside_the_stresses(mean_field):
 # --- spectra and surfaces -------------------------------------------------------------------------
 
 def test_random_surface_refuses_a_spectrum_that_is_zero_on_the_grid():
-    empty = TabulatedPSD([2e4, 5e5], [0.0, 0.0])
+    empty = TabulatedPSD([7e3, 9e4], [0.0, 0.0])  # inside the grid's band, 0 everywhere
     with pytest.raises(ValueError, match="psd is zero at every wavevector"):
         random_surface(empty, 32, CELL, rng=1)
 
@@ -170,7 +171,9 @@ def test_a_fit_at_the_bound_of_the_model_says_so():
 
 @pytest.fixture(scope="module")
 def surface():
-    return random_surface(_psd(), 32, CELL, rng=2)
+    grid_psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / CELL, q_cutoff=16 * np.pi / CELL, q_min=2 * np.pi / CELL,
+                             h_rms=1e-6)
+    return random_surface(grid_psd, 32, CELL, rng=2)
 
 
 def test_solver_refuses_a_class_for_an_instance(surface):
@@ -239,3 +242,32 @@ def test_atomic_write_keeps_the_permissions_and_the_link(tmp_path):
     with atomic_write(fresh) as handle:
         handle.write("x\n")
     assert stat.S_IMODE(os.stat(fresh).st_mode) == 0o644
+
+
+# --- numbers where one number is expected ---------------------------------------------------------
+
+def _solver(surface):
+    return RMDSolver(surface, SOLID)
+
+
+@pytest.mark.parametrize("call, error, name", [
+    (lambda s: _psd().moment(0, "1e4"), TypeError, "q_lo"),
+    (lambda s: TabulatedPSD([1e4, 2e4], ["1e-30", "1e-31"]), TypeError, "C"),
+    (lambda s: parse_length(True), TypeError, "length"),
+    (lambda s: RMDSolver(s, SOLID, workers=True), ValueError, "workers"),
+    (lambda s: RMDSolver(s, SOLID, hardness=[1e5]), TypeError, "hardness"),
+    (lambda s: _solver(s).approach(target_area=True), TypeError, "target_area"),
+    (lambda s: _solver(s).approach(["1e-6"]), TypeError, "separations"),
+    (lambda s: _solver(s).solve_pressure([1e4]), TypeError, "mean_pressure"),
+    (lambda s: _solver(s).solve(np.array([1e-6, 2e-6])), TypeError, "mean_separation"),
+], ids=["moment-q-text", "tabulated-C-text", "length-bool", "workers-bool", "hardness-list", "target-area-bool",
+        "separations-text", "pressure-list", "separation-array"])
+def test_one_number_is_asked_for_by_name(surface, call, error, name):
+    with pytest.raises(error, match=name):
+        call(surface)
+
+
+def test_subsurface_stress_takes_one_depth(surface):
+    state = _solver(surface).solve_pressure(P0)
+    with pytest.raises(TypeError, match="depth"):
+        state.subsurface_stress([1e-6])
