@@ -403,7 +403,7 @@ class RMDSolver:
         max_steps : int
             Step limit (>= 1).
         initial : ContactState, optional
-            Warm start (same grid): its separation, plastic displacement and spectral bound.
+            Warm start (same grid, cell and surface): its separation, plastic displacement and spectral bound.
         raise_on_failure : bool
             Raise :class:`ConvergenceError` instead of warning when ``max_steps`` is reached.
 
@@ -501,12 +501,23 @@ class RMDSolver:
     # --- implementation ----------------------------------------------------------------------
 
     def _check_run(self, tol, max_steps, initial) -> None:
-        """Raise unless ``tol`` > 0, ``max_steps`` an int >= 1 and ``initial`` None or a state on the grid."""
+        """Raise unless ``tol`` > 0, ``max_steps`` an int >= 1 and ``initial`` None or a state of this
+        grid and cell, whose plastic displacement (if any) was made on this surface (same metadata)."""
         require_positive("tol", tol)
         if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
             raise ValueError(f"max_steps must be an int >= 1, got {max_steps!r}")
-        if initial is not None and (not isinstance(initial, ContactState) or initial.shape != self._kernel.shape):
+        if initial is None:
+            return
+        if not isinstance(initial, ContactState) or initial.shape != self._kernel.shape:
             raise ValueError(f"initial must be a ContactState on the {self._kernel.shape} grid")
+        if not np.allclose(initial.size, self.surface.size, rtol=1e-12, atol=0.0):
+            raise ValueError(f"initial was solved on a cell of {initial.size} m, this solver's is {self.surface.size} m: "
+                             "a warm start must come from the same surface")
+        solved_on = initial.parameters.get("surface")
+        if solved_on is not None and solved_on != dict(self.surface.metadata) and np.any(initial.plastic_displacement):
+            raise ValueError("initial carries the plastic displacement of another surface (its surface metadata "
+                             f"{solved_on} differ from this solver's {dict(self.surface.metadata)}): its loading "
+                             "history does not belong to this surface; start cold (initial=None)")
 
     def _run(self, control, tol, max_steps, initial, raise_on_failure) -> ContactState:
         self._check_run(tol, max_steps, initial)

@@ -30,6 +30,9 @@ MOST = 0.5
 NEAR_MAX_DECADES = 1.0
 """Stresses "close to sigma_max": within this many decades below it."""
 
+CLAIM_VOLTAGE = 100.0
+"""The voltage amplitude (V) the SI's claims about Figs. S6-S10 speak of; tables without it give no verdict."""
+
 
 @dataclass(frozen=True)
 class Verdict:
@@ -104,7 +107,7 @@ def _s6_area_doubles(data_dir: Path) -> Verdict:
     weights = _weights(data_dir, "S6")
     parts, holds = [], True
     for source in ("mean field", "BEM"):
-        on, off = weights.loc[(source, 100.0)], weights.loc[(source, 0.0)]
+        on, off = weights.loc[(source, CLAIM_VOLTAGE)], weights.loc[(source, 0.0)]
         area, separation = on.area_fraction / off.area_fraction, on.mean_separation_m / off.mean_separation_m
         holds &= bool(2.0 / ROUGHLY <= area <= 2.0 * ROUGHLY)
         parts.append(f"{source}: area x{area:.2f}, mean separation x{separation:.3f}")
@@ -114,14 +117,14 @@ def _s6_area_doubles(data_dir: Path) -> Verdict:
 def _s7_small_region(data_dir: Path) -> Verdict:
     weights = _weights(data_dir, "S7")
     bem = read_table(data_dir, "S6_bem")
-    field = weights.loc[("mean field", 100.0)]
-    h0_m = 100.0 / field.max_field_v_per_m  # E_max = V0/h0
-    rows = bem[(bem.voltage_v == 100.0) & (bem.bin_upper_m <= h0_m)]
+    field = weights.loc[("mean field", CLAIM_VOLTAGE)]
+    h0_m = CLAIM_VOLTAGE / field.max_field_v_per_m  # E_max = V0/h0
+    rows = bem[(bem.voltage_v == CLAIM_VOLTAGE) & (bem.bin_upper_m <= h0_m)]
     small = float(np.sum(rows.pdf_per_m * (rows.bin_upper_m - rows.bin_lower_m)))
-    share = float(weights.loc[("BEM", 100.0)].area_fraction) + small
+    share = float(weights.loc[("BEM", CLAIM_VOLTAGE)].area_fraction) + small
     holds = share < 1.0 - MOST
     return Verdict(holds, f"contact plus gaps below h0 = {h0_m * 1e6:.3g} um cover {share:.3g} of the nominal "
-                          f"area in the BEM at 100 V ({'less' if holds else 'more'} than {1 - MOST:.0%}).")
+                          f"area in the BEM at {CLAIM_VOLTAGE:g} V ({'less' if holds else 'more'} than {1 - MOST:.0%}).")
 
 
 def _s8_stress_of_order_modulus(data_dir: Path) -> Verdict:
@@ -130,11 +133,11 @@ def _s8_stress_of_order_modulus(data_dir: Path) -> Verdict:
     modulus = presets.STRATUM_CORNEUM_MODULUS
     parts, holds = [], True
     for source in ("mean field", "BEM"):
-        row = weights.loc[(source, 100.0)]
+        row = weights.loc[(source, CLAIM_VOLTAGE)]
         stress = row.effective_pressure_pa / row.area_fraction
         holds &= bool(modulus / OF_ORDER <= stress <= modulus * OF_ORDER)
         parts.append(f"{source} {stress / 1e6:.3g} MPa")
-    slope = float(weights.loc[("BEM", 100.0)].rms_slope)
+    slope = float(weights.loc[("BEM", CLAIM_VOLTAGE)].rms_slope)
     return Verdict(holds, f"mean stress in the contact p_eff/(A/A0): {', '.join(parts)}, against E_SC = "
                           f"{modulus / 1e6:.3g} MPa (of order: within a factor {OF_ORDER:.3g}); the SI's own estimate "
                           f"E h'/2 is {modulus * slope / 2 / 1e6:.3g} MPa with the rms slope h' = {slope:.3g} of these "
@@ -171,25 +174,26 @@ def _s9_most_area_low_stress(data_dir: Path) -> Verdict:
     from compare.figures.s9_stress import SI_STRESS_RANGE
     low, high = SI_STRESS_RANGE
     theory = read_table(data_dir, "S9_theory")
-    weights = _weights(data_dir, "S9").loc[("mean field", 100.0)]
-    curve = theory[theory.voltage_v == 100.0]
+    weights = _weights(data_dir, "S9").loc[("mean field", CLAIM_VOLTAGE)]
+    curve = theory[theory.voltage_v == CLAIM_VOLTAGE]
     share, bound, lowest = _stress_share(curve, weights, low, high)
     stress, density = curve.adhesive_stress_pa.to_numpy(), curve.pdf_per_pa.to_numpy()
     cumulative = np.concatenate(([0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(stress))))
     median = float(np.interp(0.5 * cumulative[-1], cumulative, stress))
     holds = share > MOST
     h_rms = float(read_table(data_dir, "S9_weights").set_index("source").loc["BEM"].rms_height_m.max())
-    h0 = 100.0 / float(weights.max_field_v_per_m)  # E_max = V0/h0
+    h0 = CLAIM_VOLTAGE / float(weights.max_field_v_per_m)  # E_max = V0/h0
     gap = h0 * (np.sqrt(float(weights.max_stress_pa) / high) - 1.0)  # sigma = sigma_max h0^2/(u + h0)^2
     fingerprint = read_table(data_dir, "S9_fingerprint")
-    fingerprint_weights = read_table(data_dir, "S9_fingerprint_weights").set_index("voltage_v").loc[100.0]
-    fingerprint = fingerprint[fingerprint.voltage_v == 100.0].sort_values("adhesive_stress_pa")
+    fingerprint_weights = read_table(data_dir, "S9_fingerprint_weights").set_index("voltage_v").loc[CLAIM_VOLTAGE]
+    fingerprint = fingerprint[fingerprint.voltage_v == CLAIM_VOLTAGE].sort_values("adhesive_stress_pa")
     other, other_bound, other_lowest = _stress_share(fingerprint, fingerprint_weights, low, high)
     stress = fingerprint.adhesive_stress_pa.to_numpy()
     attraction = _window_integral(stress, stress * fingerprint.pdf_per_pa.to_numpy(), low, high)
     mean_attraction = float(fingerprint_weights.mean_adhesive_stress_pa)
     window = f"{low:g}-{high:g} Pa"
-    return Verdict(holds, f"in the mean field at 100 V {'at most ' if bound else ''}{share:.2g} of the nominal area "
+    return Verdict(holds, f"in the mean field at {CLAIM_VOLTAGE:g} V {'at most ' if bound else ''}{share:.2g} "
+                          "of the nominal area "
                           f"has {window} with the calibrated spectrum (the smallest stress on the free surface is "
                           f"about {lowest:.3g} Pa, the median {median:.3g} Pa); {high:g} Pa needs gaps of "
                           f"{gap * 1e6:.3g} um, {gap / h_rms:.3g} times the rms height of these surfaces. With the "
@@ -206,8 +210,8 @@ def _s10_near_max(data_dir: Path) -> Verdict:
     weights = _weights(data_dir, "S10")
     parts, holds = [], True
     for source, table in (("mean field", theory), ("BEM", read_table(data_dir, "S10_bem"))):
-        row = weights.loc[(source, 100.0)]
-        curve = table[table.voltage_v == 100.0]
+        row = weights.loc[(source, CLAIM_VOLTAGE)]
+        curve = table[table.voltage_v == CLAIM_VOLTAGE]
         x, s = curve.log10_stress.to_numpy(), curve.contribution_pa.to_numpy()
         near = x >= np.log10(row.max_stress_pa) - NEAR_MAX_DECADES
         if source == "BEM":  # bins: contribution per unit x, times the bin widths
@@ -274,10 +278,19 @@ EXPLANATIONS = (
 
 
 def verdict(claim: Claim, data_dir: Path) -> Verdict | None:
-    """The claim's verdict from the tables in ``data_dir``; None when a table it needs is missing."""
+    """The claim's verdict from the tables in ``data_dir``; None when a table it needs is missing.
+
+    A table that is there but cannot be read as the check expects (truncated, edited by hand, made
+    with other voltages than :data:`CLAIM_VOLTAGE`) gives a "not testable" verdict that names the
+    problem, so that one damaged file does not stop the gallery.
+    """
     if not all((Path(data_dir) / f"{name}.csv").exists() for name in claim.tables):
         return None
-    return claim.check(Path(data_dir))
+    try:
+        return claim.check(Path(data_dir))
+    except (KeyError, IndexError, ValueError, TypeError, AttributeError) as exc:  # pandas' parse errors: ValueError
+        return Verdict(None, f"its tables ({', '.join(claim.tables)}) cannot be read as expected "
+                             f"({type(exc).__name__}: {exc}); rebuild the figure with --force")
 
 
 def gallery_lines(figure_id: str, data_dir: Path) -> list[str]:

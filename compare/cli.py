@@ -27,7 +27,7 @@ from persson.provenance import version_text
 
 from .config import EXECUTORS, RunConfig
 from .registry import FIGURES, figure_ids, load_figure
-from .gallery import figures_present, write_gallery
+from .gallery import figures_present, foreign_readme, write_gallery
 from .pool import Interrupted
 from .runner import OutputDirectoryError, make_figures
 
@@ -119,6 +119,9 @@ def main(argv: Sequence[str] | None = None, registry: Mapping[str, Any] | None =
     try:
         config = RunConfig(mode=args.mode, jobs=args.jobs, executor=args.executor,
                            output_dir=args.output, force=args.force)
+        if registry is None and foreign_readme(config.output_dir) is not None:  # before anything is computed
+            raise OutputDirectoryError(config.output_dir, "holds a README.md that is not a figure gallery; the "
+                                       "gallery would replace it: choose another directory")
         report = make_figures(args.ids, config, registry=mapping)
     except Interrupted as exc:
         print(f"error: {exc}; the files written are complete, rerun the same command to resume",

@@ -26,6 +26,7 @@ import contextlib
 import multiprocessing
 import multiprocessing.util
 import os
+import re
 import signal
 import threading
 import time
@@ -39,6 +40,10 @@ GRACE_SECONDS = 5.0
 
 PARENT_POLL_SECONDS = 0.2
 """Interval at which a worker checks that its parent is still alive."""
+
+_TEMPORARY = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
+"""Names of :func:`persson.files.atomic_write`'s temporaries: ``.<target>.<8 characters of
+tempfile.mkstemp>.tmp`` (a user's ``.notes.tmp`` does not match)."""
 
 
 class Interrupted(KeyboardInterrupt):
@@ -161,9 +166,10 @@ def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
 def remove_temporaries(directories: Iterable[Path]) -> None:
     """Delete the temporary files :func:`persson.files.atomic_write` leaves when a process is killed.
 
-    Only files named like its temporaries (``.<name>.<random>.tmp``) directly in ``directories``
-    are removed; call it only while no other process writes there (under the output lock).
+    Only files named like its temporaries (``.<name>.<random>.tmp``, :data:`_TEMPORARY`) directly
+    in ``directories`` are removed; call it only while no other process writes there (under the output lock).
     """
     for directory in directories:
         for path in Path(directory).glob(".*.tmp"):
-            path.unlink(missing_ok=True)
+            if _TEMPORARY.fullmatch(path.name):
+                path.unlink(missing_ok=True)

@@ -105,9 +105,10 @@ _TIMING_LINES = re.compile(rb"^(# compute_seconds: .*|- Computed: .*)\n", re.MUL
 
 
 def _files(root: Path) -> dict[str, bytes]:
-    """Every output file below ``root`` by relative path, the cache excluded, without its wall-time lines."""
-    return {str(p.relative_to(root)): _TIMING_LINES.sub(b"", p.read_bytes()) for p in sorted(root.rglob("*"))
-            if p.is_file() and ".cache" not in p.relative_to(root).parts}
+    """Every output file below ``root`` by relative path, the cache excluded, without its wall-time lines
+    and with ``root`` itself (named in the gallery's commands) written as ``OUT``."""
+    return {str(p.relative_to(root)): _TIMING_LINES.sub(b"", p.read_bytes()).replace(str(root).encode(), b"OUT")
+            for p in sorted(root.rglob("*")) if p.is_file() and ".cache" not in p.relative_to(root).parts}
 
 
 @pytest.fixture(scope="module")
@@ -395,9 +396,9 @@ def test_a_failed_cache_store_keeps_the_previous_entry(tmp_path, monkeypatch):
 _GALLERY_UNDER_A_FILE_SIZE_LIMIT = """
 import resource, signal, sys
 from pathlib import Path
-from compare.gallery import write_gallery
+from compare.gallery import GALLERY_TITLE, write_gallery
 out = Path(sys.argv[1])
-(out / "README.md").write_text("the previous gallery")
+(out / "README.md").write_text(GALLERY_TITLE + "\\n\\nthe previous one\\n")
 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # an over-limit write then fails with EFBIG
 resource.setrlimit(resource.RLIMIT_FSIZE, (1000, resource.RLIM_INFINITY))
 try:
@@ -411,7 +412,7 @@ def test_a_gallery_write_over_the_file_size_limit_keeps_the_previous_gallery(tmp
     result = subprocess.run([sys.executable, "-c", _GALLERY_UNDER_A_FILE_SIZE_LIMIT, str(tmp_path)],
                             cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert result.stdout.strip() == f"failed: {errno.EFBIG}", result.stderr
-    assert (tmp_path / "README.md").read_text() == "the previous gallery"
+    assert (tmp_path / "README.md").read_text() == "# Figure gallery\n\nthe previous one\n"
     assert [p.name for p in tmp_path.iterdir()] == ["README.md"]
 
 
@@ -463,11 +464,15 @@ def test_terminate_on_signals_raises_interrupted_and_restores_the_handlers(signu
 
 
 def test_remove_temporaries_removes_only_atomic_write_leftovers(tmp_path):
-    names = [".S2.png.abc123.tmp", "S2.png", "notes.tmp", ".hidden"]
+    import tempfile
+
+    descriptor, leftover = tempfile.mkstemp(dir=tmp_path, prefix=".S2.png.", suffix=".tmp")  # as atomic_write names it
+    os.close(descriptor)
+    names = ["S2.png", "notes.tmp", ".hidden", ".notes.tmp", ".swp.tmp", ".a.b.tmp"]  # a user's files stay
     for name in names:
         (tmp_path / name).write_text("x")
     remove_temporaries([tmp_path])
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names[1:])
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
 
 
 @pytest.mark.timeout(120)

@@ -134,9 +134,12 @@ def test_agreement_table_is_complete_and_consistent(table):
                                    (table[f"{name}_bem{unit}"] / table[f"{name}_theory{unit}"])[defined], rtol=1e-12)
         low, high = table[f"{name}_ratio_ci_low"][defined], table[f"{name}_ratio_ci_high"][defined]
         assert np.all(low <= table[f"{name}_ratio"][defined]) and np.all(table[f"{name}_ratio"][defined] <= high)
-        # Student's t: half-width = t_{0.975, n-1} x standard error
+        # Student's t: ratio -+ t_{0.975, n-1} x standard error, cut at 0 (every compared quantity is >= 0)
         t = stats.t.ppf(0.975, table.realisations[defined] - 1)
-        np.testing.assert_allclose(high - low, 2 * t * table[f"{name}_ratio_sem"][defined], rtol=1e-9, atol=1e-15)
+        half = t * table[f"{name}_ratio_sem"][defined]
+        ratio = table[f"{name}_ratio"][defined]
+        np.testing.assert_allclose(low, np.maximum(ratio - half, 0.0), rtol=1e-9, atol=1e-15)
+        np.testing.assert_allclose(high, ratio + half, rtol=1e-9, atol=1e-15)
     assert table.bem_converged.all()
     reliable = table.mean_field_separation_reliable
     assert np.all(table.mean_field_separation_density_error[reliable].abs() <= agreement.SEPARATION_CONSISTENCY)
@@ -206,6 +209,18 @@ def test_confidence_interval_is_students_t():
         dc_comparison.confidence_interval(values, 1.0)
     with pytest.raises(ValueError, match="values"):
         dc_comparison.confidence_interval([1.0, np.nan])
+
+
+def test_a_confidence_interval_stays_inside_the_values_the_quantity_can_take():
+    """Two area fractions with a wide scatter: the t-interval (12.7 standard errors wide) reaches
+    below 0 and above 1; cut to [0, 1] it keeps its inner ends."""
+    values = np.array([0.05, 0.9])
+    low, high = dc_comparison.confidence_interval(values, 0.95)
+    assert low < 0 and high > 1
+    assert dc_comparison.confidence_interval(values, 0.95, bounds=(0.0, 1.0)) == (0.0, 1.0)
+    narrow = np.array([0.30, 0.31, 0.32])
+    assert dc_comparison.confidence_interval(narrow, 0.95, bounds=(0.0, 1.0)) == \
+        dc_comparison.confidence_interval(narrow, 0.95)  # inside the bounds: untouched
 
 
 def test_pooled_realisations_carry_the_standard_error_of_their_mean():

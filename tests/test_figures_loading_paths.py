@@ -47,4 +47,5 @@ def test_summary_is_the_mean_and_t_interval_of_the_realisations(data):
     values = steps[steps.path == "cold"].area_fraction.to_numpy()
     low, high = stats.t.interval(0.95, values.size - 1, loc=values.mean(), scale=stats.sem(values))
     assert row.area_fraction == pytest.approx(values.mean()) and row.realisations == values.size
-    assert (row.area_ci_low, row.area_ci_high) == pytest.approx((low, high))
+    # scipy's interval, cut to [0, 1] (an area fraction)
+    assert (row.area_ci_low, row.area_ci_high) == pytest.approx((max(low, 0.0), min(high, 1.0)))

@@ -1,5 +1,9 @@
 """The figure gallery lists every registered figure with its SI reference and the command."""
-from compare.gallery import SI_NOTES, gallery_markdown, write_gallery
+from pathlib import Path
+
+import pytest
+
+from compare.gallery import GALLERY_TITLE, SI_NOTES, foreign_readme, gallery_markdown, regenerate_command, write_gallery
 from compare.registry import FIGURES
 
 
@@ -14,7 +18,32 @@ def test_gallery_lists_each_figure_with_image_caption_and_command(tmp_path):
         assert f"![{figure_id}]({figure_id}.png)" in text
         assert f"python -m compare make {figure_id} --force" in text
     path = write_gallery(tmp_path)
-    assert path.read_text() == text
+    assert path.read_text() == gallery_markdown(data_dir=tmp_path / "data")
+
+
+def test_the_regenerate_command_names_the_mode_and_the_folder(tmp_path, monkeypatch):
+    from compare.cache import write_data_csv
+    import pandas as pd
+    monkeypatch.chdir(tmp_path)  # the default folders are relative to where make runs
+    cases = {("full", "figures"): "python -m compare make S1 --full --force",
+             ("quick", "figures/quick"): "python -m compare make S1 --force",
+             ("tiny", "elsewhere"): "python -m compare make S1 --tiny --output elsewhere --force"}
+    for (mode, folder), expected in cases.items():
+        data = Path(folder) / "data"
+        data.mkdir(parents=True)
+        write_data_csv(pd.DataFrame({"x": [1.0]}), data / "S1_elements.csv", {"mode": mode})
+        assert regenerate_command("S1", data) == expected
+    assert regenerate_command("S1", None) == "python -m compare make S1 --force"
+
+
+def test_a_readme_of_the_user_is_never_replaced(tmp_path):
+    (tmp_path / "README.md").write_text("# My project\n")
+    assert foreign_readme(tmp_path) == tmp_path / "README.md"
+    with pytest.raises(FileExistsError, match="not a figure gallery"):
+        write_gallery(tmp_path)
+    assert (tmp_path / "README.md").read_text() == "# My project\n"
+    (tmp_path / "README.md").write_text(GALLERY_TITLE + "\n\nan older gallery\n")
+    assert foreign_readme(tmp_path) is None and write_gallery(tmp_path).read_text().startswith(GALLERY_TITLE)
 
 
 def test_gallery_says_how_each_figure_was_computed_from_its_csv_header(tmp_path):

@@ -16,7 +16,7 @@ Columns of the table (one row per voltage), ratios are BEM / mean field:
   ``<sigma_adh>`` (the ratio NaN at 0 V);
 * ``<quantity>_ratio_sem``, ``<quantity>_ratio_ci_low``, ``<quantity>_ratio_ci_high``: the standard
   error and the Student-t confidence interval (level ``confidence_level``) of each ratio from the
-  scatter of the BEM realisations (the mean field is deterministic);
+  scatter of the BEM realisations (the mean field is deterministic), cut at 0;
 * ``effective_pressure_theory_pa``, ``effective_pressure_bem_pa``, ``effective_pressure_ratio``: the
   mean field's ``p_eff = p0 + <sigma_adh>``; for the BEM the mean contact pressure per nominal
   area, ``<sigma_c> = p0 + <sigma_adh>`` under load control;
@@ -208,7 +208,7 @@ def comparison_row(voltage: float, solution, bem: dc.PooledRealisations) -> dict
         if theory == 0 or (name == "mean_separation" and not reliable):
             row.update({f"{name}_ratio{suffix}": np.nan for suffix in ("", "_sem", "_ci_low", "_ci_high")})
             continue
-        low, high = dc.confidence_interval(values)
+        low, high = dc.confidence_interval(values, bounds=(0.0, np.inf))  # areas, separations, pressures: >= 0
         row[f"{name}_ratio"] = mean / theory
         row[f"{name}_ratio_sem"] = float(np.std(values, ddof=1) / np.sqrt(values.size) / theory) \
             if values.size > 1 else np.nan

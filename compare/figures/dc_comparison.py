@@ -212,12 +212,15 @@ def _standard_error(values) -> float:
     return float(np.std(values, ddof=1) / np.sqrt(len(values))) if len(values) > 1 else np.nan
 
 
-def confidence_interval(values, level: float = CONFIDENCE_LEVEL) -> tuple[float, float]:
+def confidence_interval(values, level: float = CONFIDENCE_LEVEL,
+                        bounds: tuple[float, float] = (-np.inf, np.inf)) -> tuple[float, float]:
     """Student-t confidence interval ``(low, high)`` of the mean of ``values`` at ``level``.
 
     ``mean -+ t_{(1+level)/2, n-1} s / sqrt(n)`` with ``s`` the sample standard deviation of the
     ``n`` values (``scipy.stats.t``): the interval for the mean of independent, normally scattered
-    realisations, exact for any ``n >= 2``; ``(NaN, NaN)`` for one value.
+    realisations, exact for any ``n >= 2``; ``(NaN, NaN)`` for one value.  The interval is cut to
+    ``bounds``, the values the quantity can take (an area fraction lies in [0, 1]): with few
+    realisations the symmetric interval can reach past them, and the part beyond holds no mean.
 
     Parameters
     ----------
@@ -225,6 +228,8 @@ def confidence_interval(values, level: float = CONFIDENCE_LEVEL) -> tuple[float,
         One value per realisation (any unit; the interval has the same unit).
     level : float
         Confidence level in (0, 1), default :data:`compare.config.CONFIDENCE_LEVEL`.
+    bounds : (float, float)
+        Smallest and largest value of the quantity (its unit); default unbounded.
     """
     values = np.asarray(values, dtype=float)
     if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
@@ -235,7 +240,7 @@ def confidence_interval(values, level: float = CONFIDENCE_LEVEL) -> tuple[float,
         return np.nan, np.nan
     mean = float(np.mean(values))
     half = float(stats.t.ppf(0.5 * (1.0 + level), values.size - 1) * _standard_error(values))
-    return mean - half, mean + half
+    return max(mean - half, bounds[0]), min(mean + half, bounds[1])
 
 
 def pooled(realisations: list[tuple[RealisationSummary, ...]], voltage: float) -> PooledRealisations:

@@ -23,7 +23,7 @@ Tables
 ``pressure_pa`` (the imposed load), ``area_fraction``, ``area_fraction_corrected``,
 ``mean_separation_m``, ``mean_adhesive_stress_pa``, ``converged``, ``solver_steps``.
 ``summary``: one row per (path, voltage) at the load ``p0``: the realisation mean of the area,
-its Student-t confidence interval (``area_ci_low``, ``area_ci_high``), ``realisations``,
+its Student-t confidence interval cut to [0, 1] (``area_ci_low``, ``area_ci_high``), ``realisations``,
 ``grid_nodes``.
 """
 from __future__ import annotations
@@ -131,7 +131,7 @@ def summary_rows(steps: pd.DataFrame) -> pd.DataFrame:
     at_load = steps[np.isclose(steps.pressure_pa, SETUP.pressure)]
     rows = []
     for (path, voltage), runs in at_load.groupby(["path", "voltage_v"], sort=False):
-        low, high = confidence_interval(runs.area_fraction.to_numpy())
+        low, high = confidence_interval(runs.area_fraction.to_numpy(), bounds=(0.0, 1.0))
         rows.append({"path": path, "voltage_v": voltage, "area_fraction": float(runs.area_fraction.mean()),
                      "area_ci_low": low, "area_ci_high": high, "realisations": len(runs)})
     return pd.DataFrame(rows)

@@ -12,15 +12,15 @@ from matplotlib.figure import Figure
 
 from compare.config import RunConfig
 from compare.figures.densities import parameters
-from compare.figures.densities.captions import caption
+from compare.figures.densities.captions import caption, voltages_text
 from compare.figures.densities.plot import plot_density
 from compare.figures.densities.tables import figure_tables
 
 FIGURE_ID = "S10"
 TITLE = "Contribution S of each stress decade to the mean attraction (SI Fig. S10)"
 CAPTION = caption("log10 S against x = log10 sigma, with S(x) = ln(10) sigma^2 P_sigma(sigma) the "
-                   "contribution of the stresses near sigma to the mean attraction, at V0 = 100 V (SI Fig. "
-                   "S10); dashed: sigma_max = eps0 V0^2/(4 h0^2). The contact area adds A/A0 sigma_max.")
+                   "contribution of the stresses near sigma to the mean attraction, at "
+                   f"V0 = {voltages_text(parameters.FIELD_VOLTAGES)} (SI Fig. S10); dashed: sigma_max = eps0 V0^2/(4 h0^2). The contact area adds A/A0 sigma_max.")
 PARAMETERS = parameters.PARAMETERS
 
 

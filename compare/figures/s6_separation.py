@@ -10,14 +10,14 @@ from matplotlib.figure import Figure
 
 from compare.config import RunConfig
 from compare.figures.densities import parameters
-from compare.figures.densities.captions import caption
+from compare.figures.densities.captions import caption, voltages_text
 from compare.figures.densities.plot import plot_density
 from compare.figures.densities.tables import figure_tables
 
 FIGURE_ID = "S6"
 TITLE = "Density of the interfacial separation P_u(u) (SI Fig. S6)"
 CAPTION = caption("Continuous part of the density P_u(u) of the interfacial separation, log-log, at "
-                   "V0 = 0 and 100 V (SI Fig. S6).")
+                   f"V0 = {voltages_text()} (SI Fig. S6).")
 PARAMETERS = parameters.PARAMETERS
 
 

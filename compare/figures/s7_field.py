@@ -10,15 +10,15 @@ from matplotlib.figure import Figure
 
 from compare.config import RunConfig
 from compare.figures.densities import parameters
-from compare.figures.densities.captions import caption
+from compare.figures.densities.captions import caption, voltages_text
 from compare.figures.densities.plot import plot_density
 from compare.figures.densities.tables import figure_tables
 
 FIGURE_ID = "S7"
 TITLE = "Density of the gap electric field P_E(E) (SI Fig. S7)"
 CAPTION = caption("Continuous part of the density P_E(E) of the electric field E = V0/(u + h0) in the "
-                   "air gap, log-log, at V0 = 100 V (SI Fig. S7); dashed: the maximum field V0/h0, "
-                   "where the contact area sits as a delta.")
+                   f"air gap, log-log, at V0 = {voltages_text(parameters.FIELD_VOLTAGES)} (SI Fig. S7); dashed: the "
+                   "maximum field V0/h0, where the contact area sits as a delta.")
 PARAMETERS = parameters.PARAMETERS
 
 

@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 from compare.caption_terms import spectrum_terms
 from compare.config import RunConfig
 from compare.figures.densities import parameters
-from compare.figures.densities.captions import caption
+from compare.figures.densities.captions import caption, voltages_text
 from compare.figures.densities.parameters import FIELD_VOLTAGES, RESOLUTIONS, SETUP
 from compare.figures.densities.plot import VISIBLE_DECADES, plot_density
 from compare.figures.densities.tables import figure_tables
@@ -53,8 +53,8 @@ _FINGERPRINT_STYLE = {**THEORY, "color": "tab:brown", "linestyle": "-."}
 _SI_BAND = f"{SI_STRESS_RANGE[0]:g}-{SI_STRESS_RANGE[1]:g} Pa"
 
 CAPTION = caption("Continuous part of the density P_sigma of the electroadhesive stress, log-log, at "
-                  "V0 = 100 V (SI Fig. S9); dashed: sigma_max = eps0 V0^2/(4 h0^2), where the contact "
-                  f"area sits as a delta; grey band: the SI's {_SI_BAND}. Dash-dotted (brown): the mean field "
+                  f"V0 = {voltages_text(parameters.FIELD_VOLTAGES)} (SI Fig. S9); dashed: sigma_max = eps0 V0^2/(4 h0^2), "
+                  f"where the contact area sits as a delta; grey band: the SI's {_SI_BAND}. Dash-dotted (brown): the mean field "
                   f"for the {_FINGERPRINT_WORDS}, same skin, pressure and law, theory only: the SI's {_SI_BAND} "
                   "needs gaps of tens of um, which this spectrum has and the calibrated one does not.")
 

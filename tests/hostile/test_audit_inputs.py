@@ -271,3 +271,76 @@ def test_subsurface_stress_takes_one_depth(surface):
     state = _solver(surface).solve_pressure(P0)
     with pytest.raises(TypeError, match="depth"):
         state.subsurface_stress([1e-6])
+
+
+# --- warm starts -----------------------------------------------------------------------------------
+
+def test_a_warm_start_from_another_cell_is_refused(surface):
+    state = _solver(surface).solve_pressure(P0)
+    other = bem.Surface(surface.heights, 2 * CELL, dict(surface.metadata))
+    with pytest.raises(ValueError, match="initial was solved on a cell"):
+        RMDSolver(other, SOLID).solve_pressure(P0, initial=state)
+
+
+def test_plastic_history_of_another_surface_is_refused_and_an_elastic_guess_is_not():
+    grid_psd = SelfAffinePSD(hurst=0.8, q_rolloff=4 * np.pi / CELL, q_cutoff=16 * np.pi / CELL,
+                             q_min=2 * np.pi / CELL, h_rms=1e-6)
+    first, second = (random_surface(grid_psd, 64, CELL, rng=seed) for seed in (1, 2))
+    skin = HalfSpace(2e6, 0.49)
+    plastic = RMDSolver(first, skin, hardness=3e4).solve_pressure(1e4)
+    assert np.any(plastic.plastic_displacement)  # the case: a loading history to carry over
+    with pytest.raises(ValueError, match="plastic displacement of another surface"):
+        RMDSolver(second, skin, hardness=3e4).solve_pressure(1e4, initial=plastic)
+    # without plasticity a state of another surface is only a first guess: the same answer as a cold start
+    guess = RMDSolver(first, skin).solve_pressure(1e4)
+    warm = RMDSolver(second, skin).solve_pressure(1e4, initial=guess, tol=1e-10)
+    cold = RMDSolver(second, skin).solve_pressure(1e4, tol=1e-10)
+    assert warm.converged and cold.converged
+    np.testing.assert_allclose(warm.separation, cold.separation, rtol=0, atol=1e-7 * second.rms_height())
+
+
+# --- compare: the output folder, damaged tables, captions ------------------------------------------
+
+def test_make_refuses_a_folder_that_holds_a_readme_of_the_user(tmp_path, capsys):
+    from compare.cli import main
+
+    (tmp_path / "README.md").write_text("# My project\n")
+    assert main(["make", "S1", "--tiny", "--output", str(tmp_path)]) == 2
+    assert "README.md" in capsys.readouterr().err
+    assert (tmp_path / "README.md").read_text() == "# My project\n"
+    assert not (tmp_path / "S1.png").exists()  # refused before anything was built
+
+
+def test_a_damaged_table_gives_a_not_testable_verdict(tmp_path):
+    from compare.claims import CLAIMS, verdict
+
+    claim = next(c for c in CLAIMS if c.figure_id == "S6")
+    for name in claim.tables:
+        (tmp_path / f"{name}.csv").write_text("source,voltage_v\nBEM,3\n")  # truncated or edited by hand
+    result = verdict(claim, tmp_path)
+    assert result.holds is None and result.label == "not testable"
+    assert "cannot be read as expected" in result.reason and "--force" in result.reason
+
+
+_CAPTIONS_AT_OTHER_VOLTAGES = """
+import compare.figures.densities.parameters as parameters
+parameters.VOLTAGES, parameters.FIELD_VOLTAGES = (0.0, 200.0), (200.0,)
+from compare.figures import s6_separation, s7_field, s8_pressure, s9_stress, s10_stress_contribution
+assert "V0 = 0 and 200 V (SI Fig. S6)" in s6_separation.CAPTION, s6_separation.CAPTION
+for module in (s7_field, s9_stress, s10_stress_contribution):
+    assert "V0 = 200 V (SI Fig." in module.CAPTION, module.CAPTION
+assert "the 0 V line (thick, black) lies beneath the 200 V line" in s8_pressure.CAPTION, s8_pressure.CAPTION
+for module in (s6_separation, s7_field, s8_pressure, s9_stress, s10_stress_contribution):
+    assert "blue 200 V" in module.CAPTION, module.CAPTION
+print("ok")
+"""
+
+
+def test_the_density_captions_carry_the_voltages_of_the_parameters():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    done = subprocess.run([sys.executable, "-c", _CAPTIONS_AT_OTHER_VOLTAGES], capture_output=True, text=True,
+                          cwd=Path(__file__).resolve().parents[2], timeout=120)
+    assert done.stdout.strip() == "ok", done.stderr

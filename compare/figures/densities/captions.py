@@ -6,6 +6,12 @@ from compare.figures.densities.plot import MIN_BIN_NODES
 from persson.contact import DEFAULT_CORRECTION, DEFAULT_GAMMA
 
 
+def voltages_text(voltages=VOLTAGES) -> str:
+    """``"0 and 100 V"``: the voltage amplitudes of the figures (V), formatted for a caption."""
+    values = [f"{v:g}" for v in voltages]
+    return (", ".join(values[:-1]) + " and " + values[-1] if len(values) > 1 else values[0]) + " V"
+
+
 def caption(text: str) -> str:
     """The figure-specific ``text`` followed by the parameters shared by Figs. S6-S10."""
     quick, full = RESOLUTIONS["quick"], RESOLUTIONS["full"]
