@@ -35,7 +35,7 @@ from persson.files import atomic_write
 from persson.provenance import build_info
 from persson.spectrum import TabulatedPSD
 
-__all__ = ["AnalysisOptions", "analyse", "parse_pressures"]
+__all__ = ["AnalysisOptions", "OUTPUT_FILES", "analyse", "parse_pressures"]
 
 SOLIDS = {"finger": presets.finger_skin, "halfspace": presets.stratum_corneum_halfspace}
 """Elastic models of the finger: the layered skin of the SI or the stratum-corneum half-space."""
