@@ -120,7 +120,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from persson import __version__
-from persson.validation import finite_array, positive_scalar, real_scalar, require_positive
+from persson.validation import finite_array, positive_scalar, real_scalar, require_instance, require_positive
 
 from .backend import ArrayBackend
 from .control import DisplacementControl, LoadControl
@@ -351,9 +351,7 @@ class RMDSolver:
         if not isinstance(surface, Surface):
             raise ValueError(f"surface must be a bem.surface.Surface, got {type(surface).__name__}")
         surface.require_periodic()  # a measured map must be made periodic explicitly (bem.periodic)
-        if isinstance(interaction, type):
-            raise TypeError(f"interaction must be an instance, e.g. HardWall(); got the class {interaction.__name__} "
-                            f"(call it: {interaction.__name__}(...))")
+        require_instance("interaction", interaction, "an interaction law (e.g. HardWall())")
         if not (isinstance(interaction, InteractionLaw) or callable(getattr(interaction, "rule", None))):
             raise ValueError("interaction must be HardWall(), have stress(u) and stress_derivative(u) (Pa, Pa/m), "
                              f"or a rule(kernel, hardness, dtype) method; got {type(interaction).__name__}")

@@ -275,10 +275,8 @@ def _checked_options(options: AnalysisOptions) -> tuple[np.ndarray, float]:
         raise ValueError(f"solid must be one of {sorted(SOLIDS)}, got {options.solid!r}")
     if isinstance(options.bem, bool) or not isinstance(options.bem, (int, np.integer)) or (0 < options.bem < 16) or options.bem < 0:
         raise ValueError(f"bem must be 0 (no BEM) or a grid of >= 16 nodes per axis, got {options.bem!r}")
-    if isinstance(options.seed, bool) or not isinstance(options.seed, (int, np.integer)) or options.seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {options.seed!r}")
-    if not (isinstance(options.tol, (int, float, np.floating)) and 0 < options.tol < 1):
-        raise ValueError(f"tol must be a relative tolerance in (0, 1), got {options.tol!r}")
+    persson.validation.require_integer("seed", options.seed, 0)
+    persson.validation.require_interval("tol", options.tol, 0.0, 1.0, closed=(False, False))
     nominal = float(options.nominal_pressure) if options.nominal_pressure is not None else \
         float(np.sqrt(pressures.min() * pressures.max()))
     persson.validation.require_positive("nominal_pressure", nominal, "Pa")

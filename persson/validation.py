@@ -214,6 +214,14 @@ def require_choice(name: str, value, choices: Sequence[str]) -> str:
     return value
 
 
+def require_instance(name: str, value, kind: str) -> None:
+    """Raise TypeError if ``value`` is a class where an instance (``kind``, for the message) is expected:
+    ``HardWall`` for ``HardWall()``, whose methods are then unbound."""
+    if isinstance(value, type):
+        raise TypeError(f"{name} must be {kind}, an instance; got the class {value.__name__} "
+                        f"(call it: {value.__name__}(...))")
+
+
 def require_methods(name: str, value, methods: Iterable[str], kind: str, attributes: Iterable[str] = ()) -> None:
     """Duck-typed check: raise TypeError unless ``value`` has every callable of ``methods``.
 
@@ -231,9 +239,7 @@ def require_methods(name: str, value, methods: Iterable[str], kind: str, attribu
         Names of further (non-callable) attributes that must exist.
     """
     methods, attributes = tuple(methods), tuple(attributes)
-    if isinstance(value, type):  # the class where an instance is expected: its methods are unbound
-        raise TypeError(f"{name} must be {kind}, an instance; got the class {value.__name__} "
-                        f"(call it: {value.__name__}(...))")
+    require_instance(name, value, kind)
     missing = [f"{method}()" for method in methods
                if not callable(value if method == "__call__" else getattr(value, method, None))]
     missing += [attribute for attribute in attributes if not hasattr(value, attribute)]

@@ -177,7 +177,7 @@ def surface():
 
 
 def test_solver_refuses_a_class_for_an_instance(surface):
-    with pytest.raises(TypeError, match=r"interaction must be an instance.*HardWall\(\.\.\.\)"):
+    with pytest.raises(TypeError, match=r"interaction must be an interaction law .*an instance; got the class HardWall"):
         RMDSolver(surface, SOLID, interaction=HardWall)
     with pytest.raises(TypeError, match=r"solid must be an elastic solid .*an instance; got the class HalfSpace"):
         RMDSolver(surface, HalfSpace)
