@@ -28,7 +28,7 @@ from numbers import Integral
 
 import numpy as np
 
-from .validation import (finite_array, numeric_array, positive_array, positive_scalar, real_scalar,
+from .validation import (nonnegative_array, numeric_array, positive_array, positive_scalar, real_scalar,
                          require_finite, require_finite_array, require_nonnegative, require_positive)
 
 
@@ -122,10 +122,7 @@ class _PowerLawSpectrum:
 
     def __call__(self, q):
         """C(q) in m^4 for wavenumbers ``q`` (1/m, >= 0, any array shape); 0 outside the band."""
-        q = np.asarray(numeric_array("q", q, "1/m"), dtype=float)
-        if q.size:
-            require_nonnegative("q", q, "1/m")
-        return self._pieces.value(q)[()]
+        return self._pieces.value(nonnegative_array("q", q, "1/m"))[()]
 
     def _clipped_moment(self, order: float, q_lo, q_hi):
         lo = np.clip(q_lo, self.q_min, self.q_max)
@@ -150,10 +147,8 @@ class _PowerLawSpectrum:
             Exact (closed-form) moment; shape of the broadcast band limits.
         """
         require_finite("order", order)
-        lo = self.q_min if q_lo is None else finite_array("q_lo", q_lo, "1/m")
-        hi = self.q_max if q_hi is None else finite_array("q_hi", q_hi, "1/m")
-        require_nonnegative("q_lo", lo, "1/m")
-        require_nonnegative("q_hi", hi, "1/m")
+        lo = self.q_min if q_lo is None else nonnegative_array("q_lo", q_lo, "1/m")
+        hi = self.q_max if q_hi is None else nonnegative_array("q_hi", q_hi, "1/m")
         if np.any(lo > hi):
             raise ValueError(f"q_lo must be <= q_hi (1/m), got q_lo={q_lo!r}, q_hi={q_hi!r}")
         return self._clipped_moment(order, lo, hi)
@@ -165,10 +160,7 @@ class _PowerLawSpectrum:
         Used for G(q) and the resolved roughness of the mean-field theory.
         """
         require_finite("order", order)
-        q = np.asarray(q, dtype=float)
-        if q.size:
-            require_nonnegative("q", q, "1/m")
-        return self._clipped_moment(order, self.q_min, q)
+        return self._clipped_moment(order, self.q_min, nonnegative_array("q", q, "1/m"))
 
     def h_rms(self, q_lo=None, q_hi=None):
         """rms height ``sqrt(moment(0))`` in m over the band ``[q_lo, q_hi]`` (1/m)."""
@@ -318,12 +310,11 @@ class TabulatedPSD(_PowerLawSpectrum):
 
     def __post_init__(self):
         q = positive_array("q", self.q, "1/m")
-        c = finite_array("C", self.C, "m^4")
+        c = nonnegative_array("C", self.C, "m^4")
         if q.ndim != 1 or q.size < 2:
             raise ValueError(f"q must be a 1D array of at least 2 wavenumbers (1/m), got shape {q.shape}")
         if c.shape != q.shape:
             raise ValueError(f"C must have the same shape as q {q.shape}, got {c.shape}")
-        require_nonnegative("C", c, "m^4")
         if not np.all(np.diff(q) > 0):
             raise ValueError("q must be strictly increasing (1/m)")
         object.__setattr__(self, "q", _read_only(q))
