@@ -181,12 +181,14 @@ def test_line_scans_of_an_isotropic_surface_give_its_2d_spectrum(surface):
     routed = isotropic_from_line(line_psd(profile, strip_length, "plane", "hann"), method="power-law")
     np.testing.assert_array_equal(single.C, routed.C)
     # converting each scan and averaging agrees with averaging and converting (the per-scan slope
-    # estimate adds no bias), measured within 2 % on 64 scans
+    # estimate adds no bias), measured within 2.1 % on 64 scans
     profiles = [surface.heights[i:i + m, j] for i in range(0, N, m) for j in range(0, N, 64)]
     singles = averaged([measured_psd(Topography(p, strip_length)) for p in profiles])
     lines = [line_psd(p, strip_length) for p in profiles]
     pooled = isotropic_from_line(LinePSD(lines[0].q, np.mean([line.C for line in lines], axis=0)), method="power-law")
     band = (LONG_WAVELENGTH_CUT * dq, nyquist / 2)
+    ratio = log_binned(singles, *band, 5).C / log_binned(TabulatedPSD(pooled.q, pooled.C), *band, 5).C
+    assert np.max(np.abs(ratio - 1)) < 0.03  # measured 0.021
 
 
 def test_periodic_rows_give_the_spectrum_to_one_percent(surface):
@@ -251,6 +253,12 @@ def test_fit_of_an_exact_self_affine_table_is_exact():
     assert fit.residual < 0.01 and fit.has_rolloff
     pure = fit_self_affine(TabulatedPSD(edges[edges > 4e4], exact(edges[edges > 4e4])), rolloff=False)
     assert pure.psd.hurst == pytest.approx(0.65, rel=1e-6) and pure.residual < 1e-3 and not pure.has_rolloff
+    # the returned spectrum itself: its amplitude is the table's (measured 0.76 % in the log bins), and
+    # the residual is the rms misfit of that spectrum, not only of the least-squares problem
+    np.testing.assert_allclose(pure.psd(pure.q), exact(pure.q), rtol=0.01)
+    for result in (fit, pure):
+        misfit = np.sqrt(np.mean(np.log10(result.psd(result.q) / result.C) ** 2))
+        assert result.residual == pytest.approx(misfit, rel=1e-9)
 
 
 def test_fit_of_a_measured_map_recovers_hurst_and_rolloff(surface):
@@ -260,6 +268,8 @@ def test_fit_of_a_measured_map_recovers_hurst_and_rolloff(surface):
     assert fit.psd.q_rolloff == pytest.approx(TRUE_PSD.q_rolloff, rel=0.15)
     assert fit.residual < 0.1
     assert isinstance(fit.psd, SelfAffinePSD) and fit.psd.q_cutoff <= np.pi * N / LENGTH / 2
+    # and the amplitude of the true spectrum (measured within 1.1 % at the binned points)
+    np.testing.assert_allclose(fit.psd(fit.q), TRUE_PSD(fit.q), rtol=0.03)
 
 
 def test_fit_rejects_too_few_points():

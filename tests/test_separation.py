@@ -168,6 +168,19 @@ def test_recipe_moments_telescope(psd, pressure):
     assert by_quadrature == pytest.approx(solution.mean_separation, rel=1e-4, abs=0)
 
 
+@pytest.mark.parametrize("psd", [SMOOTH, FINGERPRINT], ids=["smooth", "fingerprint"])
+def test_piece_widths_are_the_unresolved_roughness_at_both_ends(psd):
+    """Almqvist's width of the piece that leaves contact between q_k and q_k+1: h_k^2 the mean of the
+    roughness variance above each end (docs/theory.md §2.2), here from the spectrum's closed-form
+    band moment h_rms^2(q > q_k) rather than the solver's cumulative table."""
+    field = MeanField(psd, HALF_SPACE, q_points=48)
+    q = field.q
+    areas = np.geomspace(1.0, 1e-3, q.size)  # every interval drops far more than the merging threshold
+    widths = field._grid.distribution(areas, 1e4).widths
+    above = psd.h_rms(q_lo=q) ** 2
+    np.testing.assert_allclose(widths, np.sqrt(0.5 * (above[:-1] + above[1:])), rtol=1e-9)
+
+
 def test_folded_pieces_keep_their_mean_gaps():
     from persson.separation import _folded_normal_mean, _mean_preserving_folded_normals
     means = np.array([0.0, 1e-9, 0.5e-6, 0.8e-6, 1e-6, 3e-6])
