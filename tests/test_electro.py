@@ -66,6 +66,39 @@ def test_phase_average_of_instantaneous_stress_is_ac_stress():
     np.testing.assert_allclose(mean, law.stress(u), rtol=1e-10)
 
 
+@pytest.mark.parametrize("frequency", [30.0, 300.0])
+def test_instantaneous_stress_is_that_of_the_driven_circuit(frequency):
+    """Second method: the stack as a circuit per unit area, integrated in time to its periodic state.
+
+    Air gap and the insulating layer are capacitors (eps0/u, eps0 eps1/d1), the conducting layer a
+    capacitor eps0 eps2/d2 in parallel with a conductance sigma2/d2, all in series with
+    V0 cos(omega t).  The charge q on the gap is eps0 E; Kirchhoff: q = C_s (V - V2) with C_s the
+    series capacitance of gap and insulator, and (C2 + C_s) dV2/dt = C_s dV/dt - G2 V2.  At 30 and
+    300 Hz (the crossover is 180 Hz) the gap field lags the drive, which only the phase of the
+    complex h0 carries."""
+    from scipy.integrate import solve_ivp
+    from persson.electro import VACUUM_PERMITTIVITY as eps0
+
+    insulator, conductor = DielectricLayer(0.8e-6, 4.0), DielectricLayer(20e-6, 100.0, 1e-6)
+    law = Electroadhesion(100.0, dielectric_layers=(insulator, conductor), frequency=frequency, mode="ac")
+    omega = 2 * np.pi * frequency
+    for u in (1e-7, 1e-6):
+        series = 1.0 / (u / eps0 + insulator.thickness / (eps0 * insulator.permittivity))
+        c2 = eps0 * conductor.permittivity / conductor.thickness
+        g2 = conductor.conductivity / conductor.thickness
+        drive_rate = lambda t: -law.voltage * omega * np.sin(omega * t)
+        periods = 60  # many RC times (about 1 ms) at both frequencies: the start has died out
+        end = periods * 2 * np.pi / omega
+        phases = np.linspace(0.0, 2 * np.pi, 13)
+        times = end + phases / omega
+        solution = solve_ivp(lambda t, v: (series * drive_rate(t) - g2 * v) / (c2 + series), (0.0, times[-1]),
+                             [0.0], t_eval=times, rtol=1e-11, atol=1e-12, method="DOP853")
+        field = series * (law.voltage * np.cos(omega * times) - solution.y[0]) / eps0
+        expected = 0.5 * eps0 * field ** 2
+        ours = np.array([law.at_phase(phase).stress(u) for phase in phases])
+        np.testing.assert_allclose(ours, expected, rtol=1e-6, atol=1e-9 * expected.max())
+
+
 def test_derivative_and_inverses():
     law = Electroadhesion(100.0, h0=0.3e-6 - 0.1e-6j)
     u = np.geomspace(1e-9, 1e-4, 9)
