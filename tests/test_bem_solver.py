@@ -283,7 +283,10 @@ def test_separation_histogram_is_normalised_per_nominal_area(hard_wall):
     assert histogram.delta_weight == hard_wall.area_fraction and histogram.delta_location == 0
     assert np.sum(histogram.density * widths) + histogram.delta_weight == pytest.approx(1, abs=1e-12)
     centres = np.sqrt(histogram.edges[1:] * histogram.edges[:-1])
-    assert np.sum(centres * histogram.density * widths) == pytest.approx(hard_wall.mean_separation, rel=0.05)
+    # every free node lies within a factor sqrt(e_i+1 / e_i) of its bin's geometric centre: the
+    # mean from the centres is within that factor of the mean separation (the contact adds 0 to both)
+    bound = np.sqrt(np.max(histogram.edges[1:] / histogram.edges[:-1])) - 1
+    assert np.sum(centres * histogram.density * widths) == pytest.approx(hard_wall.mean_separation, rel=bound)
 
 
 def test_stress_histograms_put_the_delta_on_the_right_side(rough, load, hard_wall):

@@ -104,7 +104,9 @@ def check_hertz(n, area_tolerance, approach_tolerance):
 
 
 def test_hertz_sphere():
-    check_hertz(128, area_tolerance=0.02, approach_tolerance=0.01)
+    # the radius from the node count of a disk 12.8 nodes wide: the lattice count errs by ~R^(2/3)
+    # nodes (Gauss's circle problem), about 2 % in radius; the approach has no such count (measured 0.11 %)
+    check_hertz(128, area_tolerance=0.02, approach_tolerance=0.003)
 
 
 @pytest.mark.slow
