@@ -10,8 +10,9 @@
     ``--quick`` (default) / ``--full`` resolution, ``--jobs N``, ``--force``, ``--executor
     {process,thread,serial,dask}``.  Prints a summary table; exits 1 when a figure failed (the
     others are still written) or the gallery could not be written, and 2 on a usage error such
-    as an unknown id, an ``--output`` that is not a writable directory or that another make is
-    writing into (all checked before anything is computed).  SIGTERM or SIGINT stops the build
+    as an unknown id, an ``--output`` that is not a writable directory, that another make is
+    writing into, or that holds a ``README.md`` which is not a figure gallery (the gallery would
+    replace it; all checked before anything is computed).  SIGTERM or SIGINT stops the build
     and its worker processes; it exits ``128 + signal number`` and a rerun resumes.
 
 Without a sub-command (``python -m compare``, or ``python -m compare S1 --full``) it runs ``make``.
@@ -55,7 +56,8 @@ def _parser() -> argparse.ArgumentParser:
     make.add_argument("--executor", choices=EXECUTORS, default="process",
                       help="executor figures use for their internal parallel work (default process)")
     make.add_argument("--output", type=_output_path, default=None, metavar="DIR",
-                      help="output directory (default ./figures for --full, ./figures/quick, ./figures/tiny)")
+                      help="output directory (default ./figures for --full, ./figures/quick, ./figures/tiny); "
+                           "its README.md becomes the gallery, so a folder with another README.md is refused")
     return parser
 
 
