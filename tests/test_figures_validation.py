@@ -32,7 +32,7 @@ def _westergaard_area(pressure_over_modulus):
     return 2.0 / np.pi * np.arcsin(np.sqrt(np.minimum(pressure_over_modulus / p_star, 1.0)))
 
 
-def test_s3a_curve_reaches_a_fifth_of_the_area_at_the_sheet_pressure(westergaard_data):
+def test_s3a_curve_reaches_a_fifth_of_the_area_at_the_documented_pressure(westergaard_data):
     curve = westergaard_data["analytic"]
     # docs/theory.md §5.1: for h/lambda = 0.01, A/A0 = 0.2 at p0/E* = 3.00e-3 (3 digits: +-0.0004 in A)
     area = np.interp(3.00e-3, curve.pressure_over_reduced_modulus, curve.area_fraction)
@@ -108,9 +108,9 @@ def test_s3b_curve_is_hertz_on_the_coating_at_small_load_and_lies_between_the_he
     assert np.all(curve.approach_m > 0) and np.all(np.diff(curve.approach_m) > 0)
 
 
-@pytest.mark.parametrize("radius_ratio, force", [(0.05, 2.2031e-04), (0.10, 1.8066e-03), (0.20, 1.5973e-02),
+@pytest.mark.parametrize("radius_ratio, force", [(0.05, 2.2031e-04), (0.10, 1.8067e-03), (0.20, 1.5973e-02),
                                                   (0.30, 5.9925e-02), (0.50, 3.2134e-01)])
-def test_s3b_curve_matches_the_reference_sheet_table(sphere_data, radius_ratio, force):
+def test_s3b_curve_matches_the_table_of_docs_theory(sphere_data, radius_ratio, force):
     # docs/theory.md §5.2 table (F to 5 digits: +-2e-5 in a; log-log interpolation adds < 1.2e-4 in tiny mode)
     assert _radius_ratio_on_curve(sphere_data["analytic"], force) == pytest.approx(radius_ratio, rel=3e-4)
 

@@ -171,9 +171,9 @@ def test_hertz_rejects_bad_input(call, match):
 # --- coated sphere (Perriot-Barthel) ------------------------------------------------------------
 
 # docs/theory.md §5.2 table: a/R, F_N [N], delta [um]
-SHEET_TABLE = [
+THEORY_TABLE = [
     (0.01, "1.7547e-06", "0.098"), (0.02, "1.4041e-05", "0.387"), (0.05, "2.2031e-04", "2.303"),
-    (0.10, "1.8066e-03", "8.647"), (0.15, "6.3795e-03", "18.762"), (0.20, "1.5973e-02", "32.844"),
+    (0.10, "1.8067e-03", "8.647"), (0.15, "6.3795e-03", "18.762"), (0.20, "1.5973e-02", "32.844"),
     (0.30, "5.9925e-02", "74.042"), (0.40, "1.5449e-01", "133.928"), (0.50, "3.2134e-01", "213.352"),
     (0.70, "9.5824e-01", "432.061"), (1.00, "2.9899e+00", "910.622"),
 ]
@@ -186,9 +186,9 @@ def last_digit(text):
     return 10.0 ** (-decimals + (int(exponent) if exponent else 0))
 
 
-def test_coated_sphere_matches_reference_sheet_table():
+def test_coated_sphere_matches_the_table_of_docs_theory():
     model = CoatedSphere(si_coated_solid(), 1e-3)
-    for a_over_r, force_text, approach_text in SHEET_TABLE:
+    for a_over_r, force_text, approach_text in THEORY_TABLE:
         solution = model.solve(a_over_r * 1e-3)
         assert abs(solution.force - float(force_text)) <= last_digit(force_text), a_over_r
         assert abs(solution.approach * 1e6 - float(approach_text)) <= last_digit(approach_text), a_over_r
