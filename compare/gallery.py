@@ -74,13 +74,18 @@ SI_NOTES: Mapping[str, tuple[str, str]] = {
 }
 
 
+def _first_header(figure_id: str, data_dir: Path | None) -> dict[str, str] | None:
+    """The header of the figure's first CSV in ``data_dir`` (sorted by name), or None without one."""
+    tables = sorted(Path(data_dir).glob(f"{figure_id}_*.csv")) if data_dir is not None else []
+    return read_csv_header(tables[0]) if tables else None
+
+
 def computation_lines(figure_id: str, data_dir: Path) -> list[str]:
     """The gallery line saying how the figure's data were computed (mode, wall time, jobs, commit), from
     the header of its first CSV (:data:`compare.runner.COMPUTATION_FIELDS`); empty without a CSV."""
-    tables = sorted(Path(data_dir).glob(f"{figure_id}_*.csv"))
-    if not tables:
+    header = _first_header(figure_id, data_dir)
+    if header is None:
         return []
-    header = read_csv_header(tables[0])
     seconds, jobs = header.get("compute_seconds", "unknown"), header.get("compute_jobs", "unknown")
     commit = header.get("computed_commit", "unknown")
     dirty = " with uncommitted changes" if header.get("computed_dirty") == "true" else ""
@@ -124,8 +129,7 @@ def gallery_markdown(registry: Mapping[str, str] = FIGURES, data_dir: Path | Non
 def regenerate_command(figure_id: str, data_dir: Path | None) -> str:
     """The command that rebuilds ``figure_id`` into the folder of ``data_dir``, in the mode of its CSV
     header (``--full``/``--tiny`` where not quick, ``--output`` where not that mode's default folder)."""
-    tables = sorted(Path(data_dir).glob(f"{figure_id}_*.csv")) if data_dir is not None else []
-    mode = read_csv_header(tables[0]).get("mode", "quick") if tables else "quick"
+    mode = (_first_header(figure_id, data_dir) or {}).get("mode", "quick")
     flags = [] if mode == "quick" or mode not in OUTPUT_DIRS else [f"--{mode}"]
     default = OUTPUT_DIRS.get(mode, OUTPUT_DIRS["quick"])
     if data_dir is not None and Path(data_dir).parent.resolve() != default.resolve():
