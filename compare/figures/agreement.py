@@ -122,9 +122,11 @@ COMPARED = {"area_fraction": ("area_fraction", "area_fraction", ""),
 """Compared quantity -> (mean-field attribute, BEM summary field, unit suffix of its columns)."""
 
 QUANTITIES = (("area_fraction", "$A/A_0$", "o"), ("mean_separation", "$\\bar u$", "s"),
+              ("mean_separation_consistent", "$\\bar u$ (energy-consistent)", "v"),
               ("effective_pressure", "$p_\\mathrm{eff}$", "^"),
               ("mean_adhesive_stress", "$\\langle\\sigma_\\mathrm{adh}\\rangle$", "D"))
-"""The compared quantities: column stem, legend label, marker."""
+"""The compared quantities: column stem, legend label, marker (the mean separation twice: against the mean
+field's u(p_eff) and against the separation its corrected area curve's energy implies)."""
 
 BY_CONSTRUCTION = ("effective_pressure",)
 """Ratios not drawn at 0 V: under load control both models' effective pressure is p0 there, the ratio 1 by
@@ -164,7 +166,7 @@ CAPTION = (
     "docs/theory.md §2.1, the one the elastic energy of the uncorrected area curve implies, while its A/A0 carries "
     f"the {DEFAULT_CORRECTION} correction; the table gives beside it the separation implied by the energy of the "
     "corrected area curve (mean_separation_consistent_theory_m, persson.MeanField.energy_consistent_separation) and "
-    "its ratio, and the gallery says how much of the 0 V separation gap that one explains. "
+    "its ratio (drawn as the down triangles), and the gallery says how much of the 0 V separation gap that one explains. "
     "The table (agreement.csv / agreement.md) also gives the "
     "mechanism terms of each model (k0, k = A/p_eff, c, the free-surface and rim attractions from gaps below h0 and "
     "10 h0, the weight of P_u below h0, the predicted area) and the rms height and slope of the spectrum and of the "
