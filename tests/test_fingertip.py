@@ -317,3 +317,30 @@ def test_resolved_check_one_bem_run_resolving_fingertip_and_roughness():
         assert area / row.real_contact_area_m2 == pytest.approx(1.0, abs=0.25)
         if voltage > 0:
             assert attraction / row.electrostatic_force_n == pytest.approx(1.0, abs=0.25)
+
+
+class _StiffnessFreeLaw:
+    """A repulsion of constant stress (Pa): no node has stiffness, so no Newton system can be built."""
+
+    level = 1e3
+
+    def stress(self, u):
+        return np.full_like(np.asarray(u, dtype=float), self.level)
+
+    def stress_derivative(self, u):
+        return np.zeros_like(np.asarray(u, dtype=float))
+
+    def potential(self, u):
+        return -self.level * np.asarray(u, dtype=float)
+
+
+def test_a_law_without_stiffness_stops_unconverged_with_its_diagnostics():
+    """Where no node has stiffness left the solve stops with converged False, a warning and its residual
+    history, instead of failing on an empty Newton system."""
+    from bem.state import ConvergenceWarning
+    kernel = FreeBoundaryKernel.from_solid(HALF_SPACE, (16, 16), 1e-4)
+    profile = paraboloid((16, 16), 1e-4, RADIUS)
+    with pytest.warns(ConvergenceWarning, match="no stiffness left"):
+        state = solve_interface(kernel, profile, 0.1, interaction=_StiffnessFreeLaw())
+    assert not state.converged
+    assert len(state.residual_history) >= 1 and state.residual_history[-1] >= 1e-8
