@@ -229,28 +229,46 @@ def _law(voltage: float, mode: str) -> str:
     return f"{_number(voltage, 3)} V" + ("" if mode == "none" else f" {mode}")
 
 
+def _seed_changes(law, grids, column: str):
+    """Per seed, the relative change of ``column`` from the second finest to the finest of ``grids``."""
+    coarse, fine = (law.loc[law["grid_nodes"] == n].set_index("seed")[column] for n in grids[-2:])
+    return (fine / coarse - 1.0).dropna()
+
+
+def _change_text(changes) -> str:
+    """The seed mean of ``changes`` (relative), with their range where there are several."""
+    text = _signed_percent(float(changes.mean()))
+    if len(changes) > 1:
+        text += f" ({_signed_percent(float(changes.min()))} to {_signed_percent(float(changes.max()))})"
+    return text
+
+
 def grid_convergence_row(root: Path) -> Row:
     source = load_csv(root, "convergence_grids")
-    check = "BEM grid convergence on one continuous surface (figure `convergence`)"
+    check = "BEM grid convergence (figure `convergence`)"
     if source is None:
         return Row(check, _not_recorded(_make_command("convergence")), NO_SOURCE)
     limits = load_csv(root, "convergence_limits")
-    table = source.table
+    table = source.table if "seed" in source.table else source.table.assign(seed=0)
     grids = sorted(table["grid_nodes"].unique())
+    seeds = table["seed"].nunique()
     parts = []
     for (voltage, mode), law in table.groupby(["voltage_v", "electroadhesion_mode"], sort=False):
-        coarse, fine = (law.loc[law["grid_nodes"] == n].iloc[0] for n in grids[-2:])
-        text = (f"{_law(voltage, mode)}: A/A0 {_signed_percent(fine.area_fraction / coarse.area_fraction - 1)}, "
-                f"mean separation {_signed_percent(fine.mean_separation_m / coarse.mean_separation_m - 1)}")
+        text = (f"{_law(voltage, mode)}: A/A0 {_change_text(_seed_changes(law, grids, 'area_fraction'))}, "
+                f"mean separation {_change_text(_seed_changes(law, grids, 'mean_separation_m'))}")
         if limits is not None:
-            order = limits.table.query("voltage_v == @voltage and electroadhesion_mode == @mode "
-                                       "and quantity == 'area_fraction' and asymptotic")["observed_order"]
+            flagged = limits.table.query("voltage_v == @voltage and electroadhesion_mode == @mode "
+                                         "and quantity == 'area_fraction'")
+            order = flagged.loc[flagged["asymptotic"].astype(bool), "observed_order"]
             if len(order):
-                text += f" (A/A0 observed order {_number(float(order.iloc[0]))})"
+                text += (f" (A/A0 observed order {_number(float(order.median()))}" if len(flagged) == 1 else
+                         f" (A/A0 asymptotic on {len(order)} of {len(flagged)} seeds, median observed order "
+                         f"{_number(float(order.median()))}") + ")"
         parts.append(text)
     citations = source.citation() + ("" if limits is None else ", " + limits.citation())
-    return Row(f"{check}, {_size(grids[0])} to {_size(grids[-1])}",
-               f"change from {_size(grids[-2])} to {_size(grids[-1])}: " + "; ".join(parts)
+    over = "" if seeds == 1 else f", mean over {seeds} seeds (range)"
+    return Row(f"{check}, {_size(grids[0])} to {_size(grids[-1])}, {seeds} {'seed' if seeds == 1 else 'seeds'}",
+               f"change from {_size(grids[-2])} to {_size(grids[-1])}{over}: " + "; ".join(parts)
                + _unconverged_note(table), citations)
 
 

@@ -211,7 +211,7 @@ def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empt
                           "mean_separation_m": [1e-6, 1e-6, 1.001e-6, 2e-6, 2e-6, 2e-6], "converged": [True] * 6})
     write_data_csv(grids, empty_root / "figures/quick/data/convergence_grids.csv", {"mode": "quick", "git_commit": "1" * 40})
     row = readme_table.grid_convergence_row(empty_root)
-    assert row.check.endswith("(figure `convergence`), 32² to 128²")
+    assert row.check.endswith("(figure `convergence`), 32² to 128², 1 seed")
     assert row.result == ("change from 64² to 128²: 0 V: A/A0 −5 %, mean separation +0.1 %; "
                           "100 V ac: A/A0 +2.5 %, mean separation +0 %")
     limits = pd.DataFrame({"voltage_v": [0.0, 100.0], "electroadhesion_mode": ["none", "ac"],
@@ -222,6 +222,22 @@ def test_grid_convergence_row_gives_the_change_between_the_two_finest_grids(empt
     assert "0 V: A/A0 −5 %, mean separation +0.1 % (A/A0 observed order 2);" in row.result
     assert row.result.endswith("100 V ac: A/A0 +2.5 %, mean separation +0 %")
     assert "commit 1111111" in row.source and "commit 2222222" in row.source
+
+
+def test_grid_convergence_row_averages_the_change_over_the_seeds(empty_root):
+    """Several seeds: the seed mean of each change with its range, and how many seeds are asymptotic."""
+    grids = pd.DataFrame({"seed": [1, 1, 2, 2], "voltage_v": [0.0] * 4, "electroadhesion_mode": ["none"] * 4,
+                          "grid_nodes": [64, 128] * 2, "area_fraction": [0.2, 0.19, 0.2, 0.17],
+                          "mean_separation_m": [1e-6, 1.001e-6, 1e-6, 1e-6], "converged": [True] * 4})
+    write_data_csv(grids, empty_root / "figures/quick/data/convergence_grids.csv", {"mode": "quick", "git_commit": "1" * 40})
+    limits = pd.DataFrame({"seed": [1, 2], "voltage_v": [0.0, 0.0], "electroadhesion_mode": ["none"] * 2,
+                           "quantity": ["area_fraction"] * 2, "observed_order": [1.5, 3.0], "asymptotic": [True, False]})
+    write_data_csv(limits, empty_root / "figures/quick/data/convergence_limits.csv", {"mode": "quick", "git_commit": "2" * 40})
+    row = readme_table.grid_convergence_row(empty_root)
+    assert row.check.endswith("64² to 128², 2 seeds")
+    assert row.result == ("change from 64² to 128², mean over 2 seeds (range): 0 V: A/A0 −10 % (−15 % to −5 %), "
+                          "mean separation +0.05 % (+0 % to +0.1 %) (A/A0 asymptotic on 1 of 2 seeds, median observed "
+                          "order 1.5)")
 
 
 @pytest.mark.parametrize("value, digits, text", [
