@@ -15,7 +15,9 @@ recomputes everything); a forced build that was interrupted is resumed by the sa
 each with the tasks it had finished kept.
 
 A task is identified by the SHA-256 of the figure's cache key (figure, mode, version, parameters),
-the function's qualified name and the ``repr`` of its arguments (frozen dataclasses of numbers and
+the digest of the solver's and the theory's sources (:func:`source_digest`: a build resumed after
+``bem/`` or ``persson/`` changed recomputes its tasks instead of mixing results of two codes in one
+table), the function's qualified name and the ``repr`` of its arguments (frozen dataclasses of numbers and
 strings: the grid, the seed, the spectrum, the solid, the voltages).  A task whose ``repr`` holds an
 object address (``<... at 0x...>``, not reproducible across processes) or whose result is not made
 of numbers, strings, booleans, ``None``, lists, tuples and string-keyed dicts is simply not kept.
@@ -26,25 +28,53 @@ a one-line note on the ``compare.checkpoint`` logger.
 from __future__ import annotations
 
 import contextvars
+import functools
 import hashlib
+import importlib
 import json
 import logging
 import shutil
 from concurrent.futures import Executor, Future
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any, Callable, Iterable, Iterator
 
 import numpy as np
 
 from persson.support.files import atomic_write
 
-__all__ = ["CheckpointingExecutor", "TaskStore", "current_store", "task_checkpoints"]
+from .staleness import DATA_SOURCES
+
+__all__ = ["CheckpointingExecutor", "TaskStore", "current_store", "source_digest", "task_checkpoints"]
 
 logger = logging.getLogger(__name__)
 
 FORMAT = "fingercontact.compare.task/1"
 """The ``format`` field of every task file."""
+
+GENERATED_SOURCES = ("_build_info.py",)
+"""Files of those packages written at install time (the commit), left out of :func:`source_digest`."""
+
+
+def package_sources_digest(roots: Iterable[Path]) -> str:
+    """SHA-256 over the relative path and the bytes of every ``.py`` file under each folder of ``roots``
+    (except :data:`GENERATED_SOURCES`), in a fixed order."""
+    digest = hashlib.sha256()
+    for root in roots:
+        root = Path(root)
+        for path in sorted(root.rglob("*.py")):
+            if path.name in GENERATED_SOURCES or "__pycache__" in path.parts:
+                continue
+            digest.update(f"{root.name}/{path.relative_to(root).as_posix()}\n".encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def source_digest() -> str:
+    """The digest (:func:`package_sources_digest`) of the imported packages of ``compare.staleness.DATA_SOURCES`` (``bem``, ``persson``)."""
+    return package_sources_digest(Path(importlib.import_module(name).__file__).parent for name in DATA_SOURCES)
+
 
 _STORE: contextvars.ContextVar["TaskStore | None"] = contextvars.ContextVar("compare_task_store", default=None)
 
@@ -89,10 +119,13 @@ class TaskStore:
         Folder of the task files (created on the first store).
     figure_key : str
         The figure's cache key (:func:`compare.cache.parameter_hash`), part of every task's hash.
+    sources : str, optional
+        Digest of the code the tasks run, part of every task's hash (default :func:`source_digest`).
     """
 
-    def __init__(self, directory: Path, figure_key: str) -> None:
+    def __init__(self, directory: Path, figure_key: str, sources: str | None = None) -> None:
         self.directory, self.figure_key = Path(directory), figure_key
+        self.sources = source_digest() if sources is None else sources
         self.restored = 0  # results taken from task files by this build (its computation record says so)
 
     def key(self, function: Callable, arguments: tuple) -> str | None:
@@ -101,7 +134,7 @@ class TaskStore:
         if " at 0x" in text:
             return None
         name = f"{getattr(function, '__module__', '')}.{getattr(function, '__qualname__', repr(function))}"
-        return hashlib.sha256(f"{self.figure_key}\n{name}\n{text}".encode()).hexdigest()
+        return hashlib.sha256(f"{self.figure_key}\n{self.sources}\n{name}\n{text}".encode()).hexdigest()
 
     def path(self, key: str) -> Path:
         return self.directory / f"{key}.json"

@@ -15,7 +15,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from compare.cache import read_csv_header
-from compare.checkpoint import CheckpointingExecutor, TaskStore
+from compare.checkpoint import CheckpointingExecutor, TaskStore, package_sources_digest, source_digest
 from compare.cli import main
 from compare.config import RunConfig, SerialExecutor, open_executor
 from compare.gallery import computation_lines
@@ -40,6 +40,26 @@ def test_arrays_and_unreproducible_arguments_are_not_kept(tmp_path):
     assert not store.pending()  # nothing written, not even the folder
     assert store.key(abs, (object(),)) is None  # its repr holds an address
     assert store.key(abs, (1,)) != TaskStore(tmp_path / "tasks", "other-key").key(abs, (1,))
+
+
+def test_a_task_kept_by_other_solver_sources_is_not_resumed(tmp_path):
+    """A change to bem/ or persson/ changes the source digest, and a task kept before it is recomputed."""
+    package = tmp_path / "bem"
+    package.mkdir()
+    (package / "solver.py").write_text("STEP = 1\n")
+    (package / "_build_info.py").write_text("COMMIT = 'a'\n")
+    before = package_sources_digest([package])
+    (package / "_build_info.py").write_text("COMMIT = 'b'\n")  # written at install time: not the solver
+    assert package_sources_digest([package]) == before
+    (package / "solver.py").write_text("STEP = 2\n")
+    after = package_sources_digest([package])
+    assert after != before
+    kept = TaskStore(tmp_path / "tasks", "figure-key", sources=before)
+    kept.store(kept.key(abs, (3,)), 3)
+    resumed = TaskStore(tmp_path / "tasks", "figure-key", sources=after)
+    assert resumed.load(resumed.key(abs, (3,))) == (False, None)
+    assert kept.load(kept.key(abs, (3,))) == (True, 3)
+    assert TaskStore(tmp_path / "tasks", "figure-key").sources == source_digest()
 
 
 def test_an_unreadable_task_file_is_recomputed_with_a_note(tmp_path, caplog):
