@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter
 
 from compare.caption_terms import number_list
 from compare.config import BEM_ENSEMBLES, CONFIDENCE_LEVEL, EnsembleSize, RunConfig, open_executor
@@ -244,7 +245,7 @@ CAPTION = (
     f"down, the solver's approach from first contact in {APPROACH_STEPS} displacement steps then load control; mixed "
     "and double precision; filled: the quoted branch is not the state of lowest potential, the elastic and attraction "
     "energy plus p0 u_bar of bem.energy); (h) the solver's steps per state over its 0 V cold-start count on the same "
-    "grid. "
+    "grid (the dc and the ac ramp up of the ladder, the dc paths of the path study). "
     f"The tables quote the {tables.QUOTED[0]} branch in {tables.QUOTED[1]} precision at every voltage: the voltage "
     "raised from 0 V at p0, each step warm-started from the last, the branch the mean field's default root follows; "
     "the paths and path_summary tables give each state's energy and whether the quoted one is the lowest. Intervals "
@@ -257,9 +258,16 @@ CAPTION = (
 STYLES = {"dc": ("o", "-", "tab:blue"), "ac": ("s", "--", "tab:green")}
 """Marker, theory line style and colour per drive mode."""
 
-STEP_CURVES = (("ladder", "ramp up", "mixed"), ("paths", "cold", "mixed"), ("paths", "cold", "double"),
-               ("paths", "approach", "mixed"))
-"""(study, path, precision) of the step counts drawn in panel (h); the steps table has every path."""
+STEP_CURVES = (("ladder", "ramp up", "mixed", "dc"), ("ladder", "ramp up", "mixed", "ac"),
+               ("paths", "cold", "mixed", "dc"), ("paths", "cold", "double", "dc"), ("paths", "approach", "mixed", "dc"))
+"""(study, path, precision, drive) of the step counts drawn in panel (h), each from its 0 V state; the steps
+table has every path."""
+
+STEP_AXIS_HEADROOM = 3.0
+"""Factor by which the top of the step axis (h) is raised above the data, so that its legend clears the curves."""
+
+LABELLED_MINOR = (2.0, 3.0, 5.0)
+"""Mantissas of the minor ticks that get a label on the ratio and step axes."""
 
 SEPARATION_FLOOR = 1e-9
 """Lower end (m) of the mean-separation axis: near full contact the mean field's u(p_eff) falls far below
@@ -291,7 +299,16 @@ def _draw_values(axes, theory: pd.DataFrame, summary: pd.DataFrame) -> None:
         ax.set_yscale("log")
         ax.set_ylabel(label)
     axes[2].set_ylim(bottom=SEPARATION_FLOOR)
-    axes[0].legend(loc="lower right", fontsize="x-small")
+    axes[2].legend(loc="lower left", fontsize="x-small")  # the empty corner: small V, gaps far below the BEM's
+
+
+def _plain_log_labels(ax) -> None:
+    """Tick labels of a log axis spanning about a decade as plain numbers (0.2, 0.5, 1, 3), not powers of ten;
+    of the minor ticks only those at 2, 3 and 5 times a power of ten are labelled."""
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    ax.yaxis.set_minor_formatter(FuncFormatter(
+        lambda value, _: f"{value:g}" if round(value / 10.0 ** np.floor(np.log10(value)), 6) in LABELLED_MINOR else ""))
+    ax.tick_params(axis="y", which="minor", labelsize="x-small")
 
 
 def _draw_ratio(ax, summary: pd.DataFrame, crossings: pd.DataFrame) -> None:
@@ -309,6 +326,7 @@ def _draw_ratio(ax, summary: pd.DataFrame, crossings: pd.DataFrame) -> None:
                     ax.axvline(voltage, color=colour, linestyle=style, linewidth=0.7, alpha=0.7)
     ax.axhline(1.0, **REFERENCE)
     ax.set_yscale("log")
+    _plain_log_labels(ax)
     ax.set_ylabel("$A/A_0$: BEM / mean field")
     ax.legend(loc="lower left", fontsize="x-small")
 
@@ -327,16 +345,19 @@ def _draw_paths(hysteresis_ax, spread_ax, steps_ax, hysteresis: pd.DataFrame, pa
         spread_ax.plot(off.voltage_v, 100.0 * off.relative_spread, "o", color=line.get_color(), markersize=3.5)
     spread_ax.set_ylabel("area spread over paths (%)")
     spread_ax.legend(loc="upper left", fontsize=5)
-    for study, path, precision in STEP_CURVES:
+    for study, path, precision, drive in STEP_CURVES:
         rows = steps[(steps.study == study) & (steps.path == path) & (steps.precision == precision)
-                     & (steps.electroadhesion_mode != "ac")].sort_values("voltage_v")
+                     & steps.electroadhesion_mode.isin((drive, ZERO_STEP[1]))].sort_values("voltage_v")
         if rows.empty:
             continue
         grid = int(rows.grid_nodes.iloc[0])
-        steps_ax.plot(rows.voltage_v, rows.steps_over_zero_volt, "-" if precision == "mixed" else ":", marker=".",
-                      linewidth=1.4 if study == STUDIES[0] else 0.7, label=f"{path} {precision} {grid}$^2$")
+        steps_ax.plot(rows.voltage_v, rows.steps_over_zero_volt, "-" if precision == "mixed" else ":",
+                      marker="." if drive == "dc" else "s", markersize=3 if drive == "dc" else 2.5,
+                      linewidth=1.4 if study == STUDIES[0] else 0.7, label=f"{path} {drive} {precision} {grid}$^2$")
     steps_ax.axhline(tables.STEP_FACTOR, **REFERENCE)
     steps_ax.set_yscale("log")
+    steps_ax.set_ylim(top=STEP_AXIS_HEADROOM * steps_ax.get_ylim()[1])  # room for the legend above the curves
+    _plain_log_labels(steps_ax)
     steps_ax.set_ylabel("steps / 0 V cold-start steps")
     steps_ax.legend(loc="upper left", fontsize=5)
 
