@@ -43,8 +43,6 @@ import numpy as np
 
 from persson.support.files import atomic_write
 
-from .staleness import DATA_SOURCES
-
 __all__ = ["CheckpointingExecutor", "TaskStore", "current_store", "source_digest", "task_checkpoints"]
 
 logger = logging.getLogger(__name__)
@@ -73,6 +71,8 @@ def package_sources_digest(roots: Iterable[Path]) -> str:
 @functools.lru_cache(maxsize=1)
 def source_digest() -> str:
     """The digest (:func:`package_sources_digest`) of the imported packages of ``compare.staleness.DATA_SOURCES`` (``bem``, ``persson``)."""
+    from .staleness import DATA_SOURCES  # here, so that importing compare does not import compare.staleness,
+    # which ``python -m compare.staleness`` then runs as __main__
     return package_sources_digest(Path(importlib.import_module(name).__file__).parent for name in DATA_SOURCES)
 
 
