@@ -261,9 +261,9 @@ def grid_convergence_row(root: Path) -> Row:
                                          "and quantity == 'area_fraction'")
             order = flagged.loc[flagged["asymptotic"].astype(bool), "observed_order"]
             if len(order):
-                text += (f" (A/A0 observed order {_number(float(order.median()))}" if len(flagged) == 1 else
-                         f" (A/A0 asymptotic on {len(order)} of {len(flagged)} seeds, median observed order "
-                         f"{_number(float(order.median()))}") + ")"
+                median = _number(float(order.median()))
+                text += (f" (A/A0 observed order {median})" if len(flagged) == 1 else
+                         f" (A/A0 asymptotic on {len(order)} of {len(flagged)} seeds, median observed order {median})")
         parts.append(text)
     citations = source.citation() + ("" if limits is None else ", " + limits.citation())
     over = "" if seeds == 1 else f", mean over {seeds} seeds (range)"

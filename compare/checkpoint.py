@@ -71,8 +71,8 @@ def package_sources_digest(roots: Iterable[Path]) -> str:
 @functools.lru_cache(maxsize=1)
 def source_digest() -> str:
     """The digest (:func:`package_sources_digest`) of the imported packages of ``compare.staleness.DATA_SOURCES`` (``bem``, ``persson``)."""
-    from .staleness import DATA_SOURCES  # here, so that importing compare does not import compare.staleness,
-    # which ``python -m compare.staleness`` then runs as __main__
+    # imported here: importing compare must not import compare.staleness, which `python -m` runs as __main__
+    from .staleness import DATA_SOURCES
     return package_sources_digest(Path(importlib.import_module(name).__file__).parent for name in DATA_SOURCES)
 
 

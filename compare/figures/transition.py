@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import FuncFormatter
+from matplotlib import ticker
 
 from compare.caption_terms import number_list
 from compare.config import BEM_ENSEMBLES, CONFIDENCE_LEVEL, EnsembleSize, RunConfig, open_executor
@@ -305,8 +305,8 @@ def _draw_values(axes, theory: pd.DataFrame, summary: pd.DataFrame) -> None:
 def _plain_log_labels(ax) -> None:
     """Tick labels of a log axis spanning about a decade as plain numbers (0.2, 0.5, 1, 3), not powers of ten;
     of the minor ticks only those at 2, 3 and 5 times a power of ten are labelled."""
-    ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-    ax.yaxis.set_minor_formatter(FuncFormatter(
+    ax.yaxis.set_major_formatter(ticker.StrMethodFormatter("{x:g}"))  # as the S5 and slope figures' axes
+    ax.yaxis.set_minor_formatter(ticker.FuncFormatter(
         lambda value, _: f"{value:g}" if round(value / 10.0 ** np.floor(np.log10(value)), 6) in LABELLED_MINOR else ""))
     ax.tick_params(axis="y", which="minor", labelsize="x-small")
 
